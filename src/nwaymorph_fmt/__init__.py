@@ -1,0 +1,27 @@
+"""nwaymorph_fmt: N-way rigid morphing rigs for 2D animation.
+
+The public API::
+
+    import nwaymorph_fmt as nwm
+    rig = nwm.load("character.json")      # or an SVG with the rig embedded
+    report = nwm.validate("character.json")
+    nwm.save(rig, "character.svg")
+"""
+
+from __future__ import annotations
+
+__version__ = "0.1.0"
+
+from .errors import *  # noqa: F401,F403
+from .errors import __all__ as _error_names
+from .model import (
+    Correspondence, Deformation, Domain, Image, Part, Path, PathKey, Pose, PoseSource, PoseSpace,
+    Rig, Shape, Style, Texture, rig_from_meshes,
+)
+
+__all__ = [
+    "__version__",
+    "Correspondence", "Deformation", "Domain", "Image", "Part", "Path", "PathKey", "Pose",
+    "PoseSource", "PoseSpace", "Rig", "Shape", "Style", "Texture", "rig_from_meshes",
+    *_error_names,
+]
