@@ -1,0 +1,59 @@
+"""The ``nwaymorph`` command: one module per subcommand.
+
+Each subcommand module has ``add_args(parser)`` and ``run(args) -> int``; the first line of its
+docstring is its help text. Only this layer prints and maps errors to exit codes:
+0 success, 1 a check failed (for example validation errors), 2 bad input or bad usage.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from .. import __version__
+from ..errors import NwaymorphError
+
+__all__ = ["main", "COMMANDS"]
+
+# subcommand name -> module in this package
+COMMANDS = {
+    "validate": "validate",
+}
+
+EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # usage errors: exit 2 without a traceback, like argparse
+        self.print_usage(sys.stderr)
+        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="nwaymorph", description="N-way rigid morphing rigs for 2D animation.")
+    parser.add_argument("--version", action="version", version=f"nwaymorph {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND", parser_class=_Parser)
+    for name, module_name in COMMANDS.items():
+        module = importlib.import_module(f".{module_name}", __name__)
+        doc = (module.__doc__ or "").strip().splitlines()
+        helptext = doc[0] if doc else ""
+        p = sub.add_parser(name, help=helptext, description="\n".join(doc),
+                           formatter_class=argparse.RawDescriptionHelpFormatter)
+        module.add_args(p)
+        p.set_defaults(_run=module.run)
+    return parser
+
+
+def main(argv=None) -> int:
+    """Run ``nwaymorph`` with ``argv`` (default: ``sys.argv[1:]``); returns the exit code."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args._run(args))
+    except NwaymorphError as err:
+        print(f"nwaymorph {args.command}: {err}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print(f"nwaymorph {args.command}: interrupted", file=sys.stderr)
+        return 130
