@@ -14,13 +14,16 @@ __version__ = "0.1.0"
 
 from .errors import *  # noqa: F401,F403
 from .errors import __all__ as _error_names
+from .io import load, loads, save
+from .io import dumps_rig as dumps
+from .validate import validate
 from .model import (
     Correspondence, Deformation, Domain, Image, Part, Path, PathKey, Pose, PoseSource, PoseSpace,
     Rig, Shape, Style, Texture, rig_from_meshes,
 )
 
 __all__ = [
-    "__version__",
+    "__version__", "load", "loads", "save", "dumps", "validate",
     "Correspondence", "Deformation", "Domain", "Image", "Part", "Path", "PathKey", "Pose",
     "PoseSource", "PoseSpace", "Rig", "Shape", "Style", "Texture", "rig_from_meshes",
     *_error_names,

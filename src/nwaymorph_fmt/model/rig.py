@@ -33,6 +33,8 @@ class Rig:
     canvas : Canvas
     extensions : dict
         Named extension objects (glTF style), kept verbatim.
+    base_dir : str or None
+        Folder the rig was loaded from (relative image files resolve against it); not saved.
     """
 
     poses: list[Pose]
@@ -45,6 +47,7 @@ class Rig:
     extensions: dict = field(default_factory=dict)
     extras: dict = field(default_factory=dict)
     unknown: dict = field(default_factory=dict, repr=False)
+    base_dir: str | None = field(default=None, repr=False, compare=False)
 
     @property
     def pose_ids(self) -> list[str]:

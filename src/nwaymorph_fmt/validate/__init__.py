@@ -1,0 +1,70 @@
+"""The rig validator: schema checks plus semantic checks, collected as coded issues.
+
+``validate(x)`` never raises on bad content: unreadable files give a report with
+``readable=False`` and one issue saying why.
+"""
+
+from __future__ import annotations
+
+import os
+
+from ..errors import NwaymorphError
+from ..io.json_codec import rig_from_dict, rig_to_dict
+from ..io.limits import DEFAULT_LIMITS, Limits
+from ..io.read import RawDocument, parse_document, read_source, source_name
+from ..model import Rig
+from .issues import CODES, ERROR, INFO, WARNING, Issue, Report
+from .schema_check import check_schema, schema
+from .semantic import check_finite, check_rig, check_version
+
+__all__ = ["validate", "validate_document", "Issue", "Report", "CODES", "ERROR", "WARNING", "INFO", "schema"]
+
+
+def validate(target, *, limits: Limits = DEFAULT_LIMITS) -> Report:
+    """Validate a rig file (``.json`` or ``.svg``; ``"-"`` is standard input), a ``Rig`` or a dict.
+
+    Returns
+    -------
+    Report
+        ``report.ok`` is True when no error was found; ``report.issues`` lists everything.
+    """
+    if isinstance(target, Rig):
+        raw = RawDocument(rig_to_dict(target), "<rig>")
+    elif isinstance(target, dict):
+        raw = RawDocument(target, "<document>")
+    elif isinstance(target, (str, os.PathLike)):
+        name = source_name(target)
+        try:
+            data, name = read_source(target, limits)
+            raw = parse_document(data, name, limits)
+        except NwaymorphError as err:
+            report = Report(name, readable=False)
+            where = f"line {err.line}, column {err.column}: " if err.line else ""
+            report.add(err.code if err.code in CODES else "FILE_NOT_READABLE", err.pointer or "", where + err.message)
+            return report
+    else:
+        raise TypeError(f"validate() takes a path, a Rig or a dict, not {type(target).__name__}")
+    return validate_document(raw, limits=limits)[0]
+
+
+def validate_document(raw: RawDocument, *, limits: Limits = DEFAULT_LIMITS) -> tuple[Report, Rig | None]:
+    """Validate a parsed document; also return the rig built from it when that was possible."""
+    report = Report(raw.source)
+    doc = raw.document
+    for pointer, key in raw.duplicate_keys:
+        report.add("DUPLICATE_KEY", pointer, f"member {key!r} is given more than once")
+    if not isinstance(doc, dict):
+        report.add("TYPE_MISMATCH", "", f"a rig is a JSON object, not {type(doc).__name__}")
+        return report, None
+    finite = check_finite(doc, report)
+    if not check_version(doc, report):
+        return report, None
+    if not check_schema(doc, report) or not finite:
+        return report, None
+    try:
+        rig = rig_from_dict(doc)
+    except (ValueError, TypeError, OverflowError, KeyError) as exc:  # should not happen after the schema
+        report.add("SCHEMA_VIOLATION", "", f"cannot build the rig: {exc}")
+        return report, None
+    check_rig(rig, report, svg_ids=raw.svg_ids, limits=limits)
+    return report, rig

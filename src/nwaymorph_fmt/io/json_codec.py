@@ -1,0 +1,333 @@
+"""The rig <-> JSON document mapping (format 1.0, see docs/format.md).
+
+``rig_to_dict`` and ``rig_from_dict`` convert between the model dataclasses and plain JSON
+values; ``dumps`` writes the deterministic text form. Keys a reader does not know are kept in
+each object's ``unknown`` and written back, so load -> save loses nothing. ``rig_from_dict``
+expects a document that passed the schema (the validator runs first in :func:`nwaymorph_fmt.load`).
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+from .. import model as m
+
+__all__ = ["rig_to_dict", "rig_from_dict", "dumps"]
+
+
+# ---------------------------------------------------------------- helpers
+
+def _put(d: dict, key, value):
+    if value is not None:
+        d[key] = value
+
+
+def _finish(d: dict, obj) -> dict:
+    """Add ``extras`` (when non-empty) and the unknown keys read with ``obj``."""
+    if obj.extras:
+        d["extras"] = obj.extras
+    for k, v in obj.unknown.items():
+        d.setdefault(k, v)
+    return d
+
+
+def _split(d: dict, known) -> tuple[dict, dict]:
+    """``(extras, unknown)`` of a JSON object whose known keys are ``known``."""
+    unknown = {k: v for k, v in d.items() if k not in known and k != "extras"}
+    return dict(d.get("extras", {})), unknown
+
+
+def _pt(p):
+    return [float(p[0]), float(p[1])]
+
+
+def _color(c):
+    return None if c is None else [float(x) for x in c]
+
+
+def _rows(a) -> list:
+    return np.asarray(a).tolist()
+
+
+# ---------------------------------------------------------------- model -> dict
+
+def _style_to(s: m.Style) -> dict:
+    d = {"fill": _color(s.fill), "stroke": _color(s.stroke),
+         "stroke_width": float(s.stroke_width), "opacity": float(s.opacity)}
+    return _finish(d, s)
+
+
+def _shape_to(s: m.Shape) -> dict:
+    d = {"vertices": _rows(s.vertices), "style": _style_to(s.style)}
+    if s.texture is not None:
+        d["texture"] = _finish({"image": s.texture.image, "uv": _rows(s.texture.uv)}, s.texture)
+    _put(d, "source", s.source)
+    return _finish(d, s)
+
+
+def _correspondence_to(c: m.Correspondence, pose_order) -> dict:
+    d = {"method": c.method}
+    _put(d, "reference_pose", c.reference_pose)
+    if c.markers:
+        d["markers"] = {pid: [int(i) for i in c.markers[pid]] for pid in _ordered(c.markers, pose_order)}
+    if c.deformations:
+        d["deformations"] = {
+            pid: _finish({"base": df.base, "handles": [{"vertex": int(v), "position": _pt(p)}
+                                                      for v, p in sorted(df.handles.items())]}, df)
+            for pid in _ordered(c.deformations, pose_order)
+            for df in [c.deformations[pid]]
+        }
+    if c.options:
+        d["options"] = c.options
+    return _finish(d, c)
+
+
+def _ordered(mapping, pose_order):
+    """Keys of ``mapping`` in pose order, then any others in their own order."""
+    first = [p for p in pose_order if p in mapping]
+    return first + [k for k in mapping if k not in set(first)]
+
+
+def _part_to(p: m.Part, pose_order) -> dict:
+    d = {"id": p.id, "name": p.name, "draw_order": int(p.draw_order),
+         "triangles": _rows(p.triangles),
+         "boundary": [_rows(loop) for loop in p.boundary],
+         "steiner": _rows(p.steiner),
+         "correspondence": _correspondence_to(p.correspondence, pose_order),
+         "shapes": {pid: _shape_to(p.shapes[pid]) for pid in _ordered(p.shapes, pose_order)}}
+    return _finish(d, p)
+
+
+def _pose_to(p: m.Pose) -> dict:
+    d = {"id": p.id, "name": p.name, "position": _pt(p.position)}
+    if p.source is not None:
+        src = {}
+        _put(src, "file", p.source.file)
+        _put(src, "layer", p.source.layer)
+        d["source"] = _finish(src, p.source)
+    return _finish(d, p)
+
+
+def _pose_space_to(ps: m.PoseSpace) -> dict:
+    d = {"method": ps.method, "epsilon": float(ps.epsilon), "tessellation": int(ps.tessellation)}
+    if ps.domain is not None:
+        d["domain"] = _finish({"min": _pt(ps.domain.min), "max": _pt(ps.domain.max)}, ps.domain)
+    d["shear_limiting"] = bool(ps.shear_limiting)
+    d["texture_sharpness"] = float(ps.texture_sharpness)
+    return _finish(d, ps)
+
+
+def _key_to(k: m.PathKey) -> dict:
+    d = {"time": float(k.time), "point": _pt(k.point),
+         "easing": k.easing if isinstance(k.easing, str) else [float(x) for x in k.easing]}
+    if k.in_handle is not None:
+        d["in_handle"] = _pt(k.in_handle)
+    if k.out_handle is not None:
+        d["out_handle"] = _pt(k.out_handle)
+    return _finish(d, k)
+
+
+def _path_to(p: m.Path) -> dict:
+    d = {"id": p.id, "name": p.name, "fps": float(p.fps), "loop": bool(p.loop),
+         "interpolation": p.interpolation, "keys": [_key_to(k) for k in p.keys]}
+    if p.samples is not None:
+        d["samples"] = _rows(p.samples)
+    return _finish(d, p)
+
+
+def _image_to(a: m.Image) -> dict:
+    d = {"id": a.id, "uri": a.uri, "media_type": a.media_type, "width": int(a.width), "height": int(a.height)}
+    return _finish(d, a)
+
+
+def rig_to_dict(rig: m.Rig) -> dict:
+    """The JSON document (plain dicts, lists, numbers, strings) of ``rig``.
+
+    Keys come in a fixed order and arrays in pose order, so equal rigs give equal documents.
+    """
+    a = rig.asset
+    asset = {"format": a.format, "version": a.version, "generator": a.generator}
+    _put(asset, "min_version", a.min_version)
+    _put(asset, "copyright", a.copyright)
+    order = rig.pose_ids
+    d = {
+        "asset": _finish(asset, a),
+        "canvas": _finish({"width": float(rig.canvas.width), "height": float(rig.canvas.height)}, rig.canvas),
+        "poses": [_pose_to(p) for p in rig.poses],
+        "pose_space": _pose_space_to(rig.pose_space),
+        "parts": [_part_to(p, order) for p in rig.parts],
+        "paths": [_path_to(p) for p in rig.paths],
+        "images": [_image_to(i) for i in rig.assets],
+    }
+    if rig.extensions:
+        d["extensions"] = rig.extensions
+    return _finish(d, rig)
+
+
+# ---------------------------------------------------------------- dict -> model
+
+def _style_from(d) -> m.Style:
+    if d is None:
+        return m.Style()
+    ex, un = _split(d, ("fill", "stroke", "stroke_width", "opacity"))
+    tup = lambda c: None if c is None else tuple(float(x) for x in c)  # noqa: E731
+    default = m.Style()
+    return m.Style(fill=tup(d["fill"]) if "fill" in d else default.fill,
+                   stroke=tup(d["stroke"]) if "stroke" in d else default.stroke,
+                   stroke_width=float(d.get("stroke_width", default.stroke_width)),
+                   opacity=float(d.get("opacity", default.opacity)), extras=ex, unknown=un)
+
+
+def _shape_from(d) -> m.Shape:
+    ex, un = _split(d, ("vertices", "style", "texture", "source"))
+    tex = None
+    if "texture" in d:
+        t = d["texture"]
+        tex = m.Texture(t["image"], np.asarray(t["uv"], dtype=np.float64), *_split(t, ("image", "uv")))
+    return m.Shape(np.asarray(d["vertices"], dtype=np.float64), _style_from(d.get("style")), tex,
+                   d.get("source"), ex, un)
+
+
+def _correspondence_from(d) -> m.Correspondence:
+    if d is None:
+        return m.Correspondence()
+    ex, un = _split(d, ("method", "reference_pose", "markers", "deformations", "options"))
+    defs = {}
+    for pid, df in d.get("deformations", {}).items():
+        handles = {int(h["vertex"]): (float(h["position"][0]), float(h["position"][1])) for h in df["handles"]}
+        defs[pid] = m.Deformation(df["base"], handles, *_split(df, ("base", "handles")))
+    return m.Correspondence(
+        method=d.get("method", "imported"), reference_pose=d.get("reference_pose"),
+        markers={pid: [int(i) for i in v] for pid, v in d.get("markers", {}).items()},
+        deformations=defs, options=dict(d.get("options", {})), extras=ex, unknown=un)
+
+
+def _part_from(d) -> m.Part:
+    ex, un = _split(d, ("id", "name", "draw_order", "triangles", "boundary", "steiner", "correspondence", "shapes"))
+    return m.Part(
+        id=d["id"], name=d.get("name", ""), draw_order=int(d.get("draw_order", 0)),
+        triangles=np.asarray(d["triangles"], dtype=np.int64).reshape(-1, 3),
+        boundary=[np.asarray(loop, dtype=np.int64) for loop in d.get("boundary", [])],
+        steiner=np.asarray(d.get("steiner", []), dtype=np.int64),
+        correspondence=_correspondence_from(d.get("correspondence")),
+        shapes={pid: _shape_from(s) for pid, s in d["shapes"].items()}, extras=ex, unknown=un)
+
+
+def _pose_from(d) -> m.Pose:
+    ex, un = _split(d, ("id", "name", "position", "source"))
+    src = None
+    if "source" in d:
+        s = d["source"]
+        src = m.PoseSource(s.get("file"), s.get("layer"), *_split(s, ("file", "layer")))
+    return m.Pose(d["id"], d.get("name", ""), tuple(d["position"]), src, ex, un)
+
+
+def _pose_space_from(d) -> m.PoseSpace:
+    if d is None:
+        return m.PoseSpace()
+    known = ("method", "epsilon", "tessellation", "domain", "shear_limiting", "texture_sharpness")
+    ex, un = _split(d, known)
+    default = m.PoseSpace()
+    dom = None
+    if "domain" in d:
+        dd = d["domain"]
+        dom = m.Domain(tuple(dd["min"]), tuple(dd["max"]), *_split(dd, ("min", "max")))
+    return m.PoseSpace(
+        method=d.get("method", default.method), epsilon=float(d.get("epsilon", default.epsilon)),
+        tessellation=int(d.get("tessellation", default.tessellation)), domain=dom,
+        shear_limiting=bool(d.get("shear_limiting", default.shear_limiting)),
+        texture_sharpness=float(d.get("texture_sharpness", default.texture_sharpness)), extras=ex, unknown=un)
+
+
+def _key_from(d) -> m.PathKey:
+    ex, un = _split(d, ("time", "point", "easing", "in_handle", "out_handle"))
+    easing = d.get("easing", "linear")
+    if not isinstance(easing, str):
+        easing = tuple(float(x) for x in easing)
+    opt = lambda k: tuple(float(x) for x in d[k]) if k in d else None  # noqa: E731
+    return m.PathKey(d["time"], tuple(d["point"]), easing, opt("in_handle"), opt("out_handle"), ex, un)
+
+
+def _path_from(d) -> m.Path:
+    ex, un = _split(d, ("id", "name", "fps", "loop", "interpolation", "keys", "samples"))
+    samples = np.asarray(d["samples"], dtype=np.float64).reshape(-1, 3) if "samples" in d else None
+    return m.Path(id=d["id"], keys=[_key_from(k) for k in d["keys"]], name=d.get("name", ""),
+                  fps=float(d.get("fps", 24.0)), loop=bool(d.get("loop", False)),
+                  interpolation=d.get("interpolation", "linear"), samples=samples, extras=ex, unknown=un)
+
+
+def _image_from(d) -> m.Image:
+    ex, un = _split(d, ("id", "uri", "media_type", "width", "height"))
+    return m.Image(d["id"], d["uri"], int(d["width"]), int(d["height"]), d.get("media_type", "image/png"), ex, un)
+
+
+def rig_from_dict(d: dict) -> m.Rig:
+    """The rig of a schema-valid JSON document."""
+    ex, un = _split(d, ("asset", "canvas", "poses", "pose_space", "parts", "paths", "images", "extensions"))
+    a = d["asset"]
+    aex, aun = _split(a, ("format", "version", "generator", "min_version", "copyright"))
+    asset = m.AssetInfo(a["format"], a["version"], a.get("generator", ""), a.get("min_version"),
+                        a.get("copyright"), aex, aun)
+    if "canvas" in d:
+        c = d["canvas"]
+        canvas = m.Canvas(float(c["width"]), float(c["height"]), *_split(c, ("width", "height")))
+    else:
+        canvas = m.Canvas()
+    return m.Rig(
+        poses=[_pose_from(p) for p in d["poses"]],
+        parts=[_part_from(p) for p in d["parts"]],
+        pose_space=_pose_space_from(d.get("pose_space")),
+        paths=[_path_from(p) for p in d.get("paths", [])],
+        assets=[_image_from(i) for i in d.get("images", [])],
+        asset=asset, canvas=canvas, extensions=dict(d.get("extensions", {})), extras=ex, unknown=un)
+
+
+# ---------------------------------------------------------------- text
+
+_INLINE_KEYS = {"vertices", "uv", "triangles", "boundary", "steiner", "samples", "position", "point",
+                "in_handle", "out_handle", "min", "max", "fill", "stroke", "easing"}
+
+
+def dumps(document: dict) -> str:
+    """Deterministic JSON text of a rig document.
+
+    Objects are indented by one space per level; numeric arrays (vertices, triangles, ...) are
+    written one row per line so files stay diff-able without one number per line. Floats use
+    Python's shortest round-tripping repr. Non-finite numbers are refused.
+    """
+    out: list[str] = []
+    _write(document, out, 0, None)
+    out.append("\n")
+    return "".join(out)
+
+
+def _compact(value) -> str:
+    return json.dumps(value, separators=(",", ":"), ensure_ascii=False, allow_nan=False)
+
+
+def _write(value, out, level, key):
+    pad, inner = "  " * level, "  " * (level + 1)
+    if isinstance(value, dict) and value:
+        out.append("{\n")
+        for i, (k, v) in enumerate(value.items()):
+            out.append(f"{inner}{_compact(str(k))}: ")
+            _write(v, out, level + 1, k)
+            out.append(",\n" if i < len(value) - 1 else "\n")
+        out.append(pad + "}")
+    elif isinstance(value, list) and value and key in _INLINE_KEYS:
+        rows = [_compact(r) for r in value]
+        if not all(isinstance(r, list) for r in value) or sum(map(len, rows)) < 80:
+            out.append("[" + ",".join(rows) + "]")
+        else:
+            out.append("[\n" + ",\n".join(inner + r for r in rows) + "\n" + pad + "]")
+    elif isinstance(value, list) and any(isinstance(v, (dict, list)) for v in value):
+        out.append("[\n")
+        for i, v in enumerate(value):
+            out.append(inner)
+            _write(v, out, level + 1, None)
+            out.append(",\n" if i < len(value) - 1 else "\n")
+        out.append(pad + "]")
+    else:
+        out.append(_compact(value))

@@ -1,0 +1,142 @@
+"""Validation issues, their codes, and the report that collects them."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+__all__ = ["Issue", "Report", "CODES", "ERROR", "WARNING", "INFO"]
+
+ERROR, WARNING, INFO = "error", "warning", "info"
+
+# code -> (default severity, meaning). docs/validation.md lists these; a test keeps them in step.
+CODES: dict[str, tuple[str, str]] = {
+    # reading
+    "FILE_NOT_FOUND": (ERROR, "The file does not exist."),
+    "FILE_NOT_READABLE": (ERROR, "The file cannot be read (a directory, no permission)."),
+    "FILE_TOO_LARGE": (ERROR, "The file is larger than the size limit (default 256 MiB)."),
+    "NOT_UTF8": (ERROR, "The JSON text is not UTF-8."),
+    "JSON_SYNTAX": (ERROR, "The file is not JSON; the message gives line and column."),
+    "XML_SYNTAX": (ERROR, "The SVG is not well-formed XML; the message gives line and column."),
+    "XML_ENTITY": (ERROR, "The SVG declares or uses XML entities, which are never expanded."),
+    "XML_EXTERNAL_DTD": (ERROR, "The SVG references an external DTD, which is never loaded."),
+    "NOT_SVG": (ERROR, "The XML root element is not <svg>."),
+    "NO_EMBEDDED_RIG": (ERROR, "The SVG has no <nwaymorph:rig> element in its metadata."),
+    "MULTIPLE_EMBEDDED_RIGS": (ERROR, "The SVG has more than one embedded rig."),
+    "DOCUMENT_TOO_DEEP": (ERROR, "Objects/arrays (or XML elements) are nested deeper than the limit."),
+    "DUPLICATE_KEY": (ERROR, "An object gives the same member twice; only the last would be kept."),
+    "NON_FINITE_NUMBER": (ERROR, "A number is NaN or infinite (a NaN/Infinity literal, or too large for a double)."),
+    # version
+    "UNKNOWN_MAJOR_VERSION": (ERROR, "asset.version has a major version this reader does not know; nothing else is checked."),
+    "NEWER_MINOR_VERSION": (WARNING, "asset.version is a newer minor version; unknown members are kept but not checked."),
+    "MIN_VERSION_NOT_SUPPORTED": (ERROR, "asset.min_version is newer than this reader supports."),
+    # schema
+    "TYPE_MISMATCH": (ERROR, "A value has the wrong JSON type."),
+    "MISSING_PROPERTY": (ERROR, "A required member is missing."),
+    "UNKNOWN_PROPERTY": (WARNING, "A member the format does not define (kept on save; use 'extras' for your data)."),
+    "VALUE_NOT_ALLOWED": (ERROR, "A value is not one of the allowed choices."),
+    "VALUE_OUT_OF_RANGE": (ERROR, "A number is outside its allowed range."),
+    "ARRAY_LENGTH": (ERROR, "An array or object has too few or too many items."),
+    "INVALID_ID": (ERROR, "An id is empty, too long, has '/' or '~', or leading/trailing spaces."),
+    "PATTERN_MISMATCH": (ERROR, "A string does not have the required form (e.g. version 'major.minor')."),
+    "SCHEMA_VIOLATION": (ERROR, "Any other schema rule is broken."),
+    # references and ids
+    "DUPLICATE_ID": (ERROR, "Two poses, parts, paths or images share an id."),
+    "UNRESOLVED_REFERENCE": (ERROR, "A pose, image or part id that is referenced does not exist."),
+    "MISSING_SHAPE": (ERROR, "A part has no shape for one of the rig's poses."),
+    "VERTEX_COUNT_MISMATCH": (ERROR, "A part's shapes (or texture coordinates) have different vertex counts."),
+    "TOO_MANY_VERTICES": (ERROR, "A part has more vertices than the limit."),
+    # mesh
+    "TRIANGLE_INDEX_OUT_OF_RANGE": (ERROR, "A triangle refers to a vertex that does not exist."),
+    "TRIANGLE_DEGENERATE": (ERROR, "A triangle repeats a vertex index."),
+    "TRIANGLE_DUPLICATE": (ERROR, "Two triangles use the same three vertices."),
+    "NON_MANIFOLD_EDGE": (ERROR, "An edge is shared by more than two triangles (or twice in the same direction)."),
+    "UNUSED_VERTEX": (WARNING, "A vertex is in no triangle; it does not move with the mesh."),
+    "BOUNDARY_INDEX_OUT_OF_RANGE": (ERROR, "A boundary loop refers to a vertex that does not exist."),
+    "BOUNDARY_MISMATCH": (ERROR, "The boundary loops are not the boundary edges of the triangles, in their direction."),
+    "STEINER_INDEX_OUT_OF_RANGE": (ERROR, "A Steiner vertex index does not exist."),
+    "TRIANGLE_INVERTED": (ERROR, "A triangle has zero or negative signed area in a pose (folds over)."),
+    "TRIANGLE_NEAR_DEGENERATE": (WARNING, "A triangle is almost flat in a pose (smallest angle under 1 degree)."),
+    # correspondence
+    "MARKER_INDEX_OUT_OF_RANGE": (ERROR, "A boundary marker refers to a vertex that does not exist."),
+    "MARKER_COUNT_MISMATCH": (ERROR, "Poses of a part have different numbers of boundary markers."),
+    "HANDLE_INDEX_OUT_OF_RANGE": (ERROR, "A deformation handle refers to a vertex that does not exist."),
+    # pose space
+    "POSE_POSITIONS_COINCIDENT": (ERROR, "Two poses sit at the same pose-space point."),
+    "DOMAIN_EMPTY": (ERROR, "The pose-space domain's min is not below its max on both axes."),
+    "POSE_OUTSIDE_DOMAIN": (ERROR, "A pose lies outside the pose-space domain."),
+    # paths
+    "PATH_KEYS_NOT_INCREASING": (ERROR, "Path key times do not strictly increase."),
+    "PATH_SAMPLES_NOT_INCREASING": (ERROR, "Recorded gesture sample times do not increase."),
+    "PATH_OUTSIDE_DOMAIN": (WARNING, "A path point lies outside the pose-space domain (extrapolation)."),
+    "BEZIER_HANDLES_IGNORED": (INFO, "Key handles are given but the path's interpolation is not cubic_bezier."),
+    # images
+    "UNSAFE_ASSET_URI": (ERROR, "An image URI is absolute, leaves the rig's folder, or is a URL."),
+    "INVALID_DATA_URI": (ERROR, "A data: URI is malformed, not base64, or not the stated image type."),
+    "TEXCOORD_OUTSIDE_IMAGE": (WARNING, "Texture coordinates fall outside the image."),
+    "UNUSED_IMAGE": (INFO, "An image is not used by any texture."),
+    # SVG container
+    "SVG_LAYER_MISSING": (WARNING, "A pose's source layer id is not in the SVG any more (renamed or optimised away)."),
+    "DRAW_ORDER_TIE": (INFO, "Two parts have the same draw_order; list order decides."),
+}
+
+
+@dataclass(frozen=True, slots=True)
+class Issue:
+    """One finding of the validator.
+
+    Attributes
+    ----------
+    code : str
+        Stable UPPER_SNAKE code, listed in ``CODES`` and docs/validation.md.
+    severity : {"error", "warning", "info"}
+    pointer : str
+        RFC 6901 JSON pointer to the offending value (``""`` is the whole document).
+    message : str
+    """
+
+    code: str
+    severity: str
+    pointer: str
+    message: str
+
+    def as_dict(self) -> dict:
+        return {"code": self.code, "severity": self.severity, "pointer": self.pointer, "message": self.message}
+
+
+@dataclass(slots=True)
+class Report:
+    """All issues found in one document.
+
+    Attributes
+    ----------
+    source : str
+        What was validated (a file name, ``"<stdin>"`` or ``"<rig>"``).
+    issues : list of Issue
+    readable : bool
+        False when the file could not be read or parsed at all (the CLI exits 2).
+    """
+
+    source: str
+    issues: list[Issue] = field(default_factory=list)
+    readable: bool = True
+
+    def add(self, code: str, pointer: str, message: str, severity: str | None = None) -> None:
+        self.issues.append(Issue(code, severity or CODES[code][0], pointer, message))
+
+    @property
+    def errors(self) -> list[Issue]:
+        return [i for i in self.issues if i.severity == ERROR]
+
+    @property
+    def warnings(self) -> list[Issue]:
+        return [i for i in self.issues if i.severity == WARNING]
+
+    @property
+    def ok(self) -> bool:
+        """No errors (warnings and infos allowed)."""
+        return not self.errors
+
+    def as_dict(self) -> dict:
+        """The per-file entry of ``nwaymorph validate --format json``."""
+        return {"path": self.source, "valid": self.ok, "errors": len(self.errors),
+                "warnings": len(self.warnings), "issues": [i.as_dict() for i in self.issues]}
