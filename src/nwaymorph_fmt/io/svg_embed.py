@@ -74,9 +74,13 @@ def extract_rig(data: bytes, name: str, limits: Limits = DEFAULT_LIMITS) -> tupl
     return text, el.sourceline or 1, ids
 
 
-def _cdata(json_text: str) -> str:
+def _cdata_safe(json_text: str) -> str:
     # "]]>" can only occur inside JSON strings, where "\u003e" means the same character
-    return "<![CDATA[\n" + json_text.replace("]]>", "]]\\u003e") + "]]>"
+    return json_text.replace("]]>", "]]\\u003e")
+
+
+def _cdata(json_text: str) -> str:
+    return "<![CDATA[\n" + _cdata_safe(json_text) + "]]>"
 
 
 def _element(json_text: str, version: str) -> bytes:
@@ -106,17 +110,22 @@ def embed_rig(svg: bytes, json_text: str, name: str = "<svg>", version: str = "1
         if root_tag is None:
             raise RigFormatError("cannot find the <svg> start tag", source=name, code="NOT_SVG")
         insert = b"\n<metadata id=\"nwaymorph-rig\">" + new_el + b"</metadata>"
-        out = svg[: root_tag.end()] + insert + svg[root_tag.end():]
+        tag = root_tag.group(0)
+        if tag.endswith(b"/>"):  # an empty root: open it, insert, close it
+            name_end = re.match(rb"<([\w.:-]+)", tag).group(1)
+            out = svg[: root_tag.start()] + tag[:-2].rstrip() + b">" + insert + b"\n</" + name_end + b">" + svg[root_tag.end():]
+        else:
+            out = svg[: root_tag.end()] + insert + svg[root_tag.end():]
     else:
         for el in existing[1:]:
             el.getparent().remove(el)
         el = existing[0]
-        el.text = etree.CDATA("\n" + json_text.replace("]]>", "]]\\u003e"))
+        el.text = etree.CDATA("\n" + _cdata_safe(json_text))
         el.set("version", version)
         out = etree.tostring(tree, xml_declaration=True, encoding="UTF-8")
     # the result must give back exactly this rig
     text, _, _ = extract_rig(out, name)
-    if text.strip() != json_text.strip():
+    if text.strip() != _cdata_safe(json_text).strip():
         raise RigFormatError("embedding the rig did not round-trip", source=name, code="EMBED_FAILED")
     return out
 

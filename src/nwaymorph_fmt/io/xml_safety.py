@@ -1,7 +1,8 @@
 """One hardened XML parser for every SVG the project reads.
 
-No DTD is loaded, no entity is expanded, nothing is fetched from the network, and documents
-that declare entities are refused outright (billion laughs, XXE). Huge text nodes and deep
+No DTD is loaded (a DOCTYPE naming the SVG 1.1 DTD is fine: it is never fetched), no entity is
+expanded, nothing is fetched from the network, and documents that declare or use entities are
+refused outright (billion laughs, XXE). Huge text nodes and deep
 trees are refused by libxml2's default limits (``huge_tree=False``).
 """
 
@@ -16,7 +17,7 @@ __all__ = ["parse_xml"]
 
 def _parser():
     return etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False, dtd_validation=False,
-                           huge_tree=False, remove_blank_text=False, collect_ids=False)
+                           huge_tree=False, remove_blank_text=False)
 
 
 def parse_xml(data: bytes, name: str):
@@ -27,7 +28,7 @@ def parse_xml(data: bytes, name: str):
     ParseError
         Not well-formed XML (``XML_SYNTAX``, with line and column).
     UnsafeInputError
-        The document declares entities or an external DTD (``XML_ENTITY`` / ``XML_EXTERNAL_DTD``).
+        The document declares or uses entities (``XML_ENTITY``).
     """
     try:
         tree = etree.fromstring(data, _parser()).getroottree()
@@ -40,9 +41,6 @@ def parse_xml(data: bytes, name: str):
     if dtd is not None and any(True for _ in dtd.iterentities()):
         raise UnsafeInputError("the document declares XML entities, which are never expanded; remove the DOCTYPE",
                                source=name, code="XML_ENTITY")
-    if tree.docinfo.system_url:
-        raise UnsafeInputError(f"the document references an external DTD ({tree.docinfo.system_url!r}), "
-                               "which is never loaded; remove the DOCTYPE", source=name, code="XML_EXTERNAL_DTD")
     for node in tree.iter(etree.Entity):
         raise UnsafeInputError(f"entity reference &{node.name}; is not allowed", source=name,
                                line=node.sourceline, code="XML_ENTITY")

@@ -18,7 +18,6 @@ CODES: dict[str, tuple[str, str]] = {
     "JSON_SYNTAX": (ERROR, "The file is not JSON; the message gives line and column."),
     "XML_SYNTAX": (ERROR, "The SVG is not well-formed XML; the message gives line and column."),
     "XML_ENTITY": (ERROR, "The SVG declares or uses XML entities, which are never expanded."),
-    "XML_EXTERNAL_DTD": (ERROR, "The SVG references an external DTD, which is never loaded."),
     "NOT_SVG": (ERROR, "The XML root element is not <svg>."),
     "NO_EMBEDDED_RIG": (ERROR, "The SVG has no <nwaymorph:rig> element in its metadata."),
     "MULTIPLE_EMBEDDED_RIGS": (ERROR, "The SVG has more than one embedded rig."),

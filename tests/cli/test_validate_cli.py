@@ -1,0 +1,66 @@
+"""The pinned `nwaymorph validate` contract: output lines, JSON document, exit codes."""
+
+import io
+import json
+import subprocess
+import sys
+
+from nwaymorph_fmt.cli import main
+
+from ..conftest import DATA
+
+BROKEN = DATA / "rigs" / "broken"
+
+
+def test_valid_file_exits_zero(square_path, capsys):
+    assert main(["validate", str(square_path)]) == 0
+    assert "1 file checked: 0 files failed, 0 errors, 0 warnings" in capsys.readouterr().out
+
+
+def test_json_format_document(square_path, capsys):
+    code = main(["validate", "--format", "json", str(square_path), str(BROKEN / "inverted_triangle.json")])
+    doc = json.loads(capsys.readouterr().out)
+    assert code == 1
+    good, bad = doc["files"]
+    assert good == {"path": str(square_path), "valid": True, "errors": 0, "warnings": 0, "issues": []}
+    assert bad["valid"] is False and bad["errors"] >= 1
+    assert set(bad["issues"][0]) == {"code", "severity", "pointer", "message"}
+
+
+def test_unreadable_file_wins_exit_two(square_path, capsys):
+    code = main(["validate", str(square_path), str(BROKEN / "inverted_triangle.json"), str(BROKEN / "not_json.json")])
+    assert code == 2
+
+
+def test_missing_file_exit_two(tmp_path, capsys):
+    assert main(["validate", str(tmp_path / "nope.json")]) == 2
+    assert "FILE_NOT_FOUND" in capsys.readouterr().out
+
+
+def test_strict_turns_warnings_into_failures(tmp_path, square_path, capsys):
+    doc = json.loads(square_path.read_text())
+    doc["poses"][0]["mood"] = "happy"
+    f = tmp_path / "w.json"
+    f.write_text(json.dumps(doc))
+    assert main(["validate", str(f)]) == 0
+    assert main(["validate", "--strict", str(f)]) == 1
+    assert f"{f}:/poses/0/mood: warning UNKNOWN_PROPERTY " in capsys.readouterr().out
+
+
+def test_stdin(square_path, monkeypatch, capsys):
+    monkeypatch.setattr(sys, "stdin", io.TextIOWrapper(io.BytesIO(square_path.read_bytes())))
+    assert main(["validate", "-"]) == 0
+
+
+def test_bad_usage_exits_two_without_traceback():
+    proc = subprocess.run([sys.executable, "-m", "nwaymorph_fmt", "validate", "--format", "xml", "x.json"],
+                          capture_output=True, text=True)
+    assert proc.returncode == 2
+    assert "Traceback" not in proc.stderr and "invalid choice" in proc.stderr
+
+
+def test_console_script_runs(square_path):
+    proc = subprocess.run([sys.executable, "-m", "nwaymorph_fmt", "validate", str(BROKEN / "deep_nesting.json")],
+                          capture_output=True, text=True)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr + proc.stdout
+    assert "DOCUMENT_TOO_DEEP" in proc.stdout
