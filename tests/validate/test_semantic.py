@@ -92,3 +92,20 @@ def test_validate_rejects_other_types():
 
     with pytest.raises(TypeError):
         nwm.validate(42)
+
+
+def test_huge_file_is_refused_without_reading_it(tmp_path):
+    big = tmp_path / "huge.json"
+    with open(big, "wb") as fh:
+        fh.truncate(2 * 1024**3)  # a sparse 2 GiB file: refused by size before any read
+    report = nwm.validate(big)
+    assert not report.readable and report.issues[0].code == "FILE_TOO_LARGE"
+
+
+def test_limits_are_configurable(square_path):
+    from nwaymorph_fmt.io import Limits
+
+    report = nwm.validate(square_path, limits=Limits(max_bytes=100))
+    assert report.issues[0].code == "FILE_TOO_LARGE"
+    report = nwm.validate(square_path, limits=Limits(max_vertices=3))
+    assert [i.code for i in report.errors] == ["TOO_MANY_VERTICES"]
