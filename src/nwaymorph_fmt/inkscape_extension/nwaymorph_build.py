@@ -1,0 +1,103 @@
+#!/usr/bin/env python3
+"""Extensions > N-way Morph > Build rig from layers.
+
+Every visible top-level layer is a pose, its closed shapes are the parts. Runs
+``nwaymorph build`` on the document, embeds the rig in the document's metadata, writes each
+pose's pose-space position onto its layer (``nwaymorph:position``), and optionally draws the
+triangulation on a locked layer and a map of the pose space (for Add path) beside the page.
+"""
+
+import json
+
+import inkex
+from lxml import etree
+
+import nwaymorph_common as nwc
+
+_SVG = "http://www.w3.org/2000/svg"
+_INKSCAPE = "http://www.inkscape.org/namespaces/inkscape"
+
+
+def _mesh_d(vertices, triangles):
+    n = nwc.short_number
+    return " ".join(
+        "M {} {} L {} {} L {} {} Z".format(*(n(c) for i in tri for c in vertices[i][:2]))
+        for tri in triangles)
+
+
+class NwaymorphBuild(inkex.EffectExtension):
+    """Build the N-way rig from the document's layers and embed it."""
+
+    def add_arguments(self, pars):
+        pars.add_argument("--reference", type=str, default="", help="reference pose (layer name); empty: the first")
+        pars.add_argument("--tolerance", type=float, default=1.0, help="largest outline error, in px")
+        pars.add_argument("--max_area", type=float, default=0.0, help="largest triangle area in px^2; 0: no refinement")
+        pars.add_argument("--draw_mesh", type=inkex.Boolean, default=True, help="draw the triangulation")
+        pars.add_argument("--draw_pose_space", type=inkex.Boolean, default=True, help="draw the pose-space map")
+        nwc.add_command_argument(pars)
+
+    def effect(self):
+        if not nwc.pose_layers(self.svg):
+            raise inkex.AbortExtension("no visible top-level layer: draw each pose on its own layer "
+                                       "(Layer > Add Layer), its closed shapes are the parts")
+        if not self.options.tolerance > 0:
+            raise inkex.AbortExtension("tolerance must be greater than 0")
+        command = nwc.find_command(self.options.nwaymorph)
+        args = []
+        if self.options.reference.strip():
+            args += ["--reference", self.options.reference.strip()]
+        args += ["--tolerance", nwc.format_number(self.options.tolerance)]
+        if self.options.max_area > 0:
+            args += ["--max-area", nwc.format_number(self.options.max_area)]
+        with nwc.TempFolder() as tmp:
+            nwc.write_document(self.svg, tmp.path("drawing.svg"))
+            nwc.run_nwaymorph(command, "build", tmp.path("drawing.svg"), "-o", tmp.path("rig.json"), *args)
+            with open(tmp.path("rig.json"), encoding="utf-8") as fh:
+                text = fh.read()
+        try:
+            rig = json.loads(text)
+        except ValueError as err:
+            raise inkex.AbortExtension(f"nwaymorph build wrote a rig that is not JSON: {err}") from None
+        nwc.write_rig(self.svg, text)
+        self.store_positions(rig)
+        if self.options.draw_mesh:
+            self.draw_mesh(rig)
+        if self.options.draw_pose_space:
+            nwc.draw_pose_space(self.svg, rig)
+
+    def store_positions(self, rig):
+        """Write each pose's position onto its layer, so Set pose-space position shows and edits it."""
+        layers = {el.get("id"): el for el in nwc.pose_layers(self.svg)}
+        for pose in rig.get("poses", []):
+            layer = layers.get((pose.get("source") or {}).get("layer"))
+            if layer is not None and "position" in pose:
+                nwc.set_position(layer, *pose["position"])
+
+    def draw_mesh(self, rig):
+        """One group per pose (only the reference pose's shown), one path per part."""
+        layer = nwc.replace_role_layer(self.svg, "triangulation", "N-way triangulation", locked=True)
+        poses = [p["id"] for p in rig.get("poses", [])]
+        names = {p["id"]: p.get("name") or p["id"] for p in rig.get("poses", [])}
+        parts = rig.get("parts", [])
+        reference = (parts[0].get("correspondence") or {}).get("reference_pose") if parts else None
+        reference = reference or (poses[0] if poses else None)
+        width = max(float((rig.get("canvas") or {}).get(k, 512)) for k in ("width", "height")) / 1000
+        for pose in poses:
+            group = etree.SubElement(layer, f"{{{_SVG}}}g")
+            group.set("id", nwc.new_id(self.svg, "nwaymorph-mesh-" + nwc.safe_id_part(pose)))
+            group.set(f"{{{_INKSCAPE}}}label", f"mesh: {names[pose]}")
+            style = f"fill:none;stroke:#d03030;stroke-width:{nwc.short_number(width)};stroke-linejoin:round"
+            group.set("style", style if pose == reference else style + ";display:none")
+            for part in parts:
+                shape = (part.get("shapes") or {}).get(pose)
+                if not shape:
+                    continue
+                path = etree.SubElement(group, f"{{{_SVG}}}path")
+                path.set("id", nwc.new_id(self.svg, f"nwaymorph-mesh-{nwc.safe_id_part(pose)}-"
+                                                    f"{nwc.safe_id_part(part['id'])}"))
+                path.set(f"{{{_INKSCAPE}}}label", str(part.get("name") or part["id"]))
+                path.set("d", _mesh_d(shape["vertices"], part["triangles"]))
+
+
+if __name__ == "__main__":
+    NwaymorphBuild().run()

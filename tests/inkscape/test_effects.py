@@ -1,0 +1,94 @@
+"""Set pose-space position and Add path on a small rigged document: goldens plus checks of the rig.
+
+The goldens (data/refs/*.svg) are inkex comparison references; float noise is normalised by
+inkex's CompareNumericFuzzy. Regenerate with NWAYMORPH_UPDATE_GOLDEN=1 (or EXPORT_COMPARE=3).
+"""
+
+import math
+
+import pytest
+from inkex.tester import ComparisonMixin, TestCase
+from inkex.tester.filters import CompareNumericFuzzy
+
+from ._ext import DATA, NS, embedded_rig, layers, validate_svg
+
+import nwaymorph_add_path  # noqa: E402  (found through _ext's sys.path entry)
+import nwaymorph_position  # noqa: E402
+
+
+class _Data:
+    """Test data in tests/inkscape/data; references may be missing while being (re)generated."""
+
+    @classmethod
+    def datadir(cls):
+        return str(DATA)
+
+    @classmethod
+    def data_file(cls, filename, *parts, check_exists=True):
+        return super().data_file(filename, *parts, check_exists=check_exists and filename != "refs")
+
+
+class PositionGolden(_Data, ComparisonMixin, TestCase):
+    effect_class = nwaymorph_position.NwaymorphPosition
+    compare_file = "svg/rigged.svg"
+    compare_filters = [CompareNumericFuzzy()]
+    comparisons_cmpfile_dict = {
+        ("--u=0.5", "--v=1"): "position__current_layer.svg",
+        ("--id=rest-square", "--u=-1", "--v=0.25"): "position__selected_object.svg",
+    }
+
+
+class AddPathGolden(_Data, ComparisonMixin, TestCase):
+    effect_class = nwaymorph_add_path.NwaymorphAddPath
+    compare_file = "svg/rigged.svg"
+    compare_filters = [CompareNumericFuzzy()]
+    comparisons_cmpfile_dict = {
+        ("--id=walk", "--duration=1", "--fps=4"): "add_path__walk.svg",
+        ("--id=walk", "--path_id=go", "--duration=0.5", "--fps=10", "--loop=true"): "add_path__replace_go.svg",
+    }
+
+
+class PositionChecks(_Data, TestCase):
+    effect_class = nwaymorph_position.NwaymorphPosition
+
+    def test_layer_attribute_and_rig_agree_and_validate(self):
+        effect = self.assertEffect("svg", "rigged.svg", args=["--u=0.5", "--v=1"])
+        out = effect.test_output.getvalue()
+        assert layers(out)["lean"].get(f"{{{NS}}}position") == "0.5,1"
+        rig = embedded_rig(out)
+        assert {p["id"]: p["position"] for p in rig["poses"]} == {"rest": [0.0, 0.0], "lean": [0.5, 1.0]}
+        assert validate_svg(out).ok
+
+    def test_pose_map_follows(self):
+        effect = self.assertEffect("svg", "rigged.svg", args=["--u=2", "--v=-1"])
+        space = layers(effect.test_output.getvalue())["Pose space"]
+        dots = sorted((float(c.get("cx")), float(c.get("cy"))) for c in space.iter("{*}circle"))
+        assert dots == [(0.0, 0.0), (2.0, -1.0)]
+        assert space.find("{*}path").get("id") == "walk"  # the user's path survives the redraw
+
+
+class AddPathChecks(_Data, TestCase):
+    effect_class = nwaymorph_add_path.NwaymorphAddPath
+
+    def test_keys_at_constant_speed_along_the_curve(self):
+        effect = self.assertEffect("svg", "rigged.svg", args=["--id=walk", "--duration=2", "--fps=12"])
+        out = effect.test_output.getvalue()
+        assert validate_svg(out).ok
+        walk = [p for p in embedded_rig(out)["paths"] if p["id"] == "walk"][0]
+        times = [k["time"] for k in walk["keys"]]
+        points = [k["point"] for k in walk["keys"]]
+        assert times[0] == 0 and times[-1] == 2 and len(times) == 25
+        assert all(b > a for a, b in zip(times, times[1:]))
+        # independent truth: the Bézier M0,0 C.25,-.5 .75,-.5 1,0 starts at 0,0, ends at 1,0 and
+        # by symmetry passes its arc-length midpoint at t=1/2, the apex (0.5, -0.375)
+        assert points[0] == [0, 0] and points[-1] == [1, 0]
+        assert points[len(points) // 2] == pytest.approx([0.5, -0.375], abs=1e-6)
+        steps = [math.dist(a, b) for a, b in zip(points, points[1:])]
+        assert max(steps) / min(steps) < 1.01  # equal arc length per frame, so chords nearly equal
+        assert walk["fps"] == 12 and walk["interpolation"] == "linear"
+
+    def test_a_last_partial_frame_still_ends_at_the_duration(self):
+        effect = self.assertEffect("svg", "rigged.svg", args=["--id=walk", "--duration=1", "--fps=2.5"])
+        walk = [p for p in embedded_rig(effect.test_output.getvalue())["paths"] if p["id"] == "walk"][0]
+        assert [k["time"] for k in walk["keys"]] == [0, 0.4, 0.8, 1]
+        assert walk["keys"][-1]["point"] == [1, 0]
