@@ -1,0 +1,451 @@
+"""Pose-space weights (paper §4.1): biharmonic on a tessellated domain, TPS RBF, barycentric.
+
+A weight function maps query points ``(M, 2)`` of the 2D pose space to weight vectors
+``(M, N)``, one column per pose, each row summing to 1 and equal to the one-hot vector at the
+pose points. Three methods, selected by ``PoseSpace.method``:
+
+``biharmonic`` (the paper's, default)
+    The domain rectangle is tessellated with Triangle, the pose points being mesh vertices.
+    Piecewise-linear weights minimise ``Σ_{adjacent j,k} ‖J_j − J_k‖² + ε Σ_i ‖J_i‖²`` (J =
+    per-triangle Jacobian of the weights) with the pose vertices fixed to their one-hot values
+    by elimination: one sparse factorisation, one solve with N right-hand sides. Works for 1,
+    2 and collinear poses; the ε term makes the weights level off away from the data.
+    Queries are barycentric lookups on that mesh; points outside the domain are clamped to it.
+``thin_plate_spline``
+    scipy's ``RBFInterpolator`` with a degree-1 polynomial. It needs three non-collinear
+    poses; for two or collinear poses it runs on the coordinate along their line.
+``barycentric``
+    Barycentric coordinates on a Delaunay triangulation of the pose points (game-engine blend
+    spaces); outside the convex hull the point is moved to the nearest hull point. Two or
+    collinear poses: piecewise-linear along their line, clamped at the ends.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+from ..errors import DegenerateGeometryError, SolverError
+from .factor import SpdFactor
+from .operators import check_positive_areas, gradient_operator, triangle_adjacency
+
+__all__ = [
+    "BiharmonicWeights", "ThinPlateSplineWeights", "BarycentricWeights", "TriangleLocator",
+    "make_weight_function", "tessellate_domain", "sanitize_points",
+]
+
+
+# ---------------------------------------------------------------------------------------------
+# input checks
+
+
+def _sanitize_positions(positions, *, min_separation=1e-9) -> np.ndarray:
+    p = np.asarray(positions, dtype=np.float64)
+    if p.ndim != 2 or p.shape[1] != 2 or len(p) == 0:
+        raise SolverError(f"pose positions must be an (N, 2) array with N >= 1, got shape {p.shape}",
+                          pointer="/poses")
+    bad = np.flatnonzero(~np.all(np.isfinite(p), axis=1))
+    if len(bad):
+        raise DegenerateGeometryError(f"pose {int(bad[0])} has a non-finite position",
+                                      elements=bad.tolist(), pointer=f"/poses/{int(bad[0])}/position")
+    extent = float(np.ptp(p, axis=0).max()) if len(p) > 1 else 0.0
+    tol = min_separation * max(extent, 1.0)
+    d = np.linalg.norm(p[:, None, :] - p[None, :, :], axis=-1)
+    i, j = np.nonzero(np.triu(d <= tol, k=1))
+    if len(i):
+        raise DegenerateGeometryError(
+            f"poses {int(i[0])} and {int(j[0])} are at the same pose-space point {tuple(p[i[0]])}",
+            elements=[int(i[0]), int(j[0])], pointer=f"/poses/{int(j[0])}/position")
+    return p
+
+
+def sanitize_points(points) -> tuple[np.ndarray, bool]:
+    """Query points as an (M, 2) float array, and whether a single ``(u, v)`` was given.
+
+    Raises
+    ------
+    SolverError
+        If the shape is wrong.
+    DegenerateGeometryError
+        If a coordinate is NaN or infinite (``elements`` = the query indices).
+    """
+    q = np.asarray(points, dtype=np.float64)
+    single = q.shape == (2,)
+    q = q.reshape(1, 2) if single else q
+    if q.ndim != 2 or q.shape[1] != 2:
+        raise SolverError(f"query points must be (u, v) or an (M, 2) array, got shape {q.shape}")
+    bad = np.flatnonzero(~np.all(np.isfinite(q), axis=1))
+    if len(bad):
+        raise DegenerateGeometryError(
+            f"query point {int(bad[0])} is not finite: {tuple(q[bad[0]])}", elements=bad.tolist())
+    return q, single
+
+
+def _line_frame(p):
+    """If the points are collinear: (origin, unit direction); else None. One point: (p0, None)."""
+    if len(p) == 1:
+        return p[0], None
+    c = p.mean(axis=0)
+    _, s, vt = np.linalg.svd(p - c)
+    if s[1] <= 1e-9 * max(s[0], 1e-300):
+        return c, vt[0]
+    return None
+
+
+# ---------------------------------------------------------------------------------------------
+# biharmonic
+
+
+def tessellate_domain(positions, lo, hi, vertex_count):
+    """Quality triangle mesh of the rectangle ``[lo, hi]`` with the pose points as vertices.
+
+    Parameters
+    ----------
+    positions : (N, 2) float ndarray
+        Inside or on the rectangle.
+    lo, hi : (2,) float array_like
+        Rectangle corners.
+    vertex_count : int
+        Approximate number of mesh vertices.
+
+    Returns
+    -------
+    points : (V, 2) float ndarray
+        Rows ``0..N-1`` are the pose points, in order.
+    triangles : (T, 3) int64 ndarray
+        Positive signed areas.
+    """
+    import triangle
+
+    lo, hi = np.asarray(lo, dtype=np.float64), np.asarray(hi, dtype=np.float64)
+    size = hi - lo
+    corners = np.array([lo, [hi[0], lo[1]], hi, [lo[0], hi[1]]])
+    # a pose on a corner replaces that corner (Triangle would drop the duplicate)
+    tol = 1e-9 * size.max()
+    keep = [k for k in range(4) if np.min(np.linalg.norm(positions - corners[k], axis=1)) > tol]
+    pts = np.concatenate([positions, corners[keep]])
+    corner_ids = [len(positions) + keep.index(k) if k in keep else
+                  int(np.argmin(np.linalg.norm(positions - corners[k], axis=1))) for k in range(4)]
+    segments = np.array([[corner_ids[k], corner_ids[(k + 1) % 4]] for k in range(4)])
+    # Triangle's quality meshes put about 0.85 vertices per max-area unit
+    max_area = 0.85 * float(size[0] * size[1]) / max(int(vertex_count), 16)
+    mesh = triangle.triangulate({"vertices": pts, "segments": segments}, f"pq30a{max_area:.17g}Q")
+    verts = np.asarray(mesh["vertices"], dtype=np.float64)
+    tris = np.asarray(mesh["triangles"], dtype=np.int64)
+    if not np.allclose(verts[: len(positions)], positions, rtol=0, atol=tol):
+        raise SolverError("pose-space tessellation did not keep the pose points as vertices")
+    return verts, tris
+
+
+class TriangleLocator:
+    """Vectorised point location and barycentric coordinates on a triangle mesh.
+
+    A uniform grid of cells lists the triangles overlapping each cell; a query tests only its
+    cell's triangles and keeps the one it is most inside of (robust on shared edges).
+
+    Parameters
+    ----------
+    points : (V, 2) float ndarray
+    triangles : (T, 3) int ndarray
+        Covering the region queries are clamped into.
+    """
+
+    def __init__(self, points, triangles):
+        self.points = points
+        self.triangles = triangles
+        self.lo = points.min(axis=0)
+        self.hi = points.max(axis=0)
+        tri_pts = points[triangles]  # (T, 3, 2)
+        tmin, tmax = tri_pts.min(axis=1), tri_pts.max(axis=1)
+        n_cells = max(1, int(np.sqrt(len(triangles) / 2.0)))
+        self.shape = np.array([n_cells, n_cells])
+        self.cell = (self.hi - self.lo) / self.shape
+        i0 = self._cell_index(tmin)
+        i1 = self._cell_index(tmax)
+        cells, owners = [], []
+        for dx in range(int((i1 - i0)[:, 0].max()) + 1):  # bounding boxes span a few cells
+            for dy in range(int((i1 - i0)[:, 1].max()) + 1):
+                ok = (i0[:, 0] + dx <= i1[:, 0]) & (i0[:, 1] + dy <= i1[:, 1])
+                cells.append((i0[ok, 0] + dx) * self.shape[1] + i0[ok, 1] + dy)
+                owners.append(np.flatnonzero(ok))
+        cells, owners = np.concatenate(cells), np.concatenate(owners)
+        order = np.argsort(cells, kind="stable")
+        cells, owners = cells[order], owners[order]
+        counts = np.bincount(cells, minlength=int(self.shape.prod()))
+        width = int(counts.max())
+        start = np.concatenate([[0], np.cumsum(counts)[:-1]])
+        slot = np.arange(len(cells)) - start[cells]
+        table = np.full((int(self.shape.prod()), width), -1, dtype=np.int64)
+        table[cells, slot] = owners
+        self.table = table
+        # per-triangle inverse edge matrices for barycentrics
+        a = tri_pts[:, 0]
+        E = np.stack([tri_pts[:, 1] - a, tri_pts[:, 2] - a], axis=-1)
+        self._origin = a
+        self._inv = np.linalg.inv(E)
+
+    def _cell_index(self, xy):
+        idx = np.floor((xy - self.lo) / self.cell).astype(np.int64)
+        return np.clip(idx, 0, self.shape - 1)
+
+    def clamp(self, q) -> np.ndarray:
+        """Clamp query points (M, 2) into the mesh's bounding rectangle."""
+        return np.clip(q, self.lo, self.hi)
+
+    def locate(self, q):
+        """Triangle index and barycentric coordinates of each (clamped) query point.
+
+        Parameters
+        ----------
+        q : (M, 2) float ndarray
+
+        Returns
+        -------
+        tri : (M,) int64 ndarray
+        bary : (M, 3) float ndarray
+            Non-negative up to rounding, summing to 1.
+        """
+        q = self.clamp(q)
+        ij = self._cell_index(q)
+        cand = self.table[ij[:, 0] * self.shape[1] + ij[:, 1]]  # (M, K)
+        valid = cand >= 0
+        c = np.where(valid, cand, 0)
+        d = q[:, None, :] - self._origin[c]  # (M, K, 2)
+        st = np.einsum("mkij,mkj->mki", self._inv[c], d)
+        b = np.concatenate([1.0 - st.sum(axis=-1, keepdims=True), st], axis=-1)  # (M, K, 3)
+        score = np.where(valid, b.min(axis=-1), -np.inf)
+        best = np.argmax(score, axis=1)
+        rows = np.arange(len(q))
+        bary = np.clip(b[rows, best], 0.0, None)
+        bary /= bary.sum(axis=1, keepdims=True)
+        return c[rows, best], bary
+
+
+class BiharmonicWeights:
+    """The paper's mesh-based biharmonic pose-space weights.
+
+    Parameters
+    ----------
+    positions : (N, 2) float array_like
+        Pose points, distinct.
+    domain : ((2,), (2,)) float array_like
+        ``(min, max)`` corners of the tessellated rectangle; must contain every pose point.
+    tessellation : int
+        Approximate vertex count of the pose-space mesh.
+    epsilon : float
+        Weight of the regulariser ``ε Σ ‖J_i‖²`` (> 0).
+
+    Raises
+    ------
+    DegenerateGeometryError
+        Coincident or non-finite pose points.
+    SolverError
+        A pose outside the domain, an empty domain, ``epsilon <= 0`` or a bad tessellation size.
+
+    Attributes
+    ----------
+    mesh_points : (V, 2) float ndarray
+    mesh_triangles : (T, 3) int64 ndarray
+    vertex_weights : (V, N) float ndarray
+        The solved weights at the mesh vertices.
+    """
+
+    def __init__(self, positions, domain, tessellation=1000, epsilon=1e-3):
+        p = _sanitize_positions(positions)
+        lo, hi = (np.asarray(x, dtype=np.float64).reshape(2) for x in domain)
+        if not (np.all(np.isfinite(lo)) and np.all(np.isfinite(hi)) and np.all(hi > lo)):
+            raise SolverError(f"pose-space domain must have min < max, got {tuple(lo)} .. {tuple(hi)}",
+                              pointer="/pose_space/domain")
+        outside = np.flatnonzero(np.any((p < lo) | (p > hi), axis=1))
+        if len(outside):
+            raise SolverError(f"pose {int(outside[0])} at {tuple(p[outside[0]])} is outside the pose-space "
+                              f"domain {tuple(lo)} .. {tuple(hi)}", pointer="/pose_space/domain")
+        if not (np.isfinite(epsilon) and epsilon > 0):
+            raise SolverError(f"epsilon must be > 0, got {epsilon}", pointer="/pose_space/epsilon")
+        if int(tessellation) < 16:
+            raise SolverError(f"tessellation must be at least 16 vertices, got {tessellation}",
+                              pointer="/pose_space/tessellation")
+        self.positions = p
+        self.pose_count = len(p)
+        self.mesh_points, self.mesh_triangles = tessellate_domain(p, lo, hi, int(tessellation))
+        check_positive_areas(self.mesh_points, self.mesh_triangles, what="pose-space mesh")
+        self.vertex_weights = self._solve(float(epsilon))
+        self.locator = TriangleLocator(self.mesh_points, self.mesh_triangles)
+        self.domain = (lo, hi)
+
+    def _solve(self, epsilon):
+        pts, tri = self.mesh_points, self.mesh_triangles
+        V, T, N = len(pts), len(tri), self.pose_count
+        G = gradient_operator(pts, tri)  # (2T, V): rows dx then dy
+        pairs = triangle_adjacency(tri)
+        # Jacobian differences across each interior edge, x and y components
+        P = len(pairs)
+        rows = np.arange(P)
+        S = sp.csr_matrix((np.concatenate([np.ones(P), -np.ones(P)]),
+                           (np.concatenate([rows, rows]), np.concatenate([pairs[:, 0], pairs[:, 1]]))),
+                          shape=(P, T))
+        D = sp.vstack([S @ G[:T], S @ G[T:]])
+        Q = (D.T @ D + epsilon * (G.T @ G)).tocsc()
+        fixed = np.arange(N)  # tessellate_domain puts the pose points first
+        free = np.arange(N, V)
+        W = np.zeros((V, N))
+        W[fixed, np.arange(N)] = 1.0
+        Q_ff = Q[free][:, free]
+        rhs = -(Q[free][:, fixed] @ np.eye(N))
+        W[free] = SpdFactor(Q_ff, what="pose-space weights").solve(rhs).reshape(len(free), N)
+        return W
+
+    def __call__(self, points) -> np.ndarray:
+        """Weights at query points.
+
+        Parameters
+        ----------
+        points : (M, 2) float ndarray
+            Finite (see :func:`sanitize_points`); clamped to the domain.
+
+        Returns
+        -------
+        (M, N) float ndarray
+        """
+        tri, bary = self.locator.locate(points)
+        corners = self.mesh_triangles[tri]  # (M, 3)
+        return np.einsum("mk,mkn->mn", bary, self.vertex_weights[corners])
+
+
+# ---------------------------------------------------------------------------------------------
+# alternatives
+
+
+class ThinPlateSplineWeights:
+    """Thin-plate spline RBF weights (scipy ``RBFInterpolator``, degree-1 polynomial).
+
+    Parameters
+    ----------
+    positions : (N, 2) float array_like
+        Distinct pose points. One pose: constant weight 1. Two or collinear poses: a 1D
+        spline along their line (points off the line take the weights of their projection).
+
+    Raises
+    ------
+    DegenerateGeometryError
+        Coincident or non-finite pose points.
+    """
+
+    def __init__(self, positions):
+        from scipy.interpolate import RBFInterpolator
+
+        p = _sanitize_positions(positions)
+        self.pose_count = N = len(p)
+        self._line = _line_frame(p)
+        if N == 1:
+            self._rbf = None
+            return
+        coords = p if self._line is None else ((p - self._line[0]) @ self._line[1])[:, None]
+        self._rbf = RBFInterpolator(coords, np.eye(N), kernel="thin_plate_spline", degree=1)
+
+    def __call__(self, points) -> np.ndarray:
+        """Weights (M, N) at query points (M, 2)."""
+        if self._rbf is None:
+            return np.ones((len(points), 1))
+        coords = points if self._line is None else ((points - self._line[0]) @ self._line[1])[:, None]
+        return self._rbf(coords)
+
+
+class BarycentricWeights:
+    """Barycentric weights on a Delaunay triangulation of the pose points.
+
+    Parameters
+    ----------
+    positions : (N, 2) float array_like
+        Distinct pose points. One pose: constant 1; two or collinear poses: piecewise linear
+        along their line, clamped at the end poses.
+
+    Raises
+    ------
+    DegenerateGeometryError
+        Coincident or non-finite pose points.
+    """
+
+    def __init__(self, positions):
+        from scipy.spatial import Delaunay
+
+        p = _sanitize_positions(positions)
+        self.pose_count = len(p)
+        self.positions = p
+        self._line = _line_frame(p)
+        if self._line is None:
+            self._tri = Delaunay(p)
+            self._hull = p[self._tri.convex_hull]  # (H, 2, 2) hull edges
+        elif self._line[1] is not None:
+            t = (p - self._line[0]) @ self._line[1]
+            self._order = np.argsort(t)
+            self._t = t[self._order]
+
+    def __call__(self, points) -> np.ndarray:
+        """Weights (M, N) at query points (M, 2)."""
+        M, N = len(points), self.pose_count
+        if self._line is not None:
+            if self._line[1] is None:
+                return np.ones((M, 1))
+            t = np.clip((points - self._line[0]) @ self._line[1], self._t[0], self._t[-1])
+            k = np.clip(np.searchsorted(self._t, t, side="right") - 1, 0, N - 2)
+            f = (t - self._t[k]) / (self._t[k + 1] - self._t[k])
+            out = np.zeros((M, N))
+            rows = np.arange(M)
+            out[rows, self._order[k]] = 1.0 - f
+            out[rows, self._order[k + 1]] += f
+            return out
+        q = np.array(points, dtype=np.float64)
+        simplex = self._tri.find_simplex(q)
+        outside = simplex < 0
+        if np.any(outside):
+            # nearest hull point, nudged a hair inwards so point location cannot miss it
+            proj = self._nearest_on_hull(q[outside])
+            q[outside] = proj + 1e-9 * (self.positions.mean(axis=0) - proj)
+            simplex[outside] = self._tri.find_simplex(q[outside], tol=1e-7)
+        X = self._tri.transform[simplex]  # (M, 3, 2): affine maps to barycentrics
+        b2 = np.einsum("mij,mj->mi", X[:, :2], q - X[:, 2])
+        bary = np.clip(np.concatenate([b2, 1.0 - b2.sum(axis=1, keepdims=True)], axis=1), 0.0, None)
+        bary /= bary.sum(axis=1, keepdims=True)
+        out = np.zeros((M, N))
+        np.add.at(out, (np.arange(M)[:, None], self._tri.simplices[simplex]), bary)
+        return out
+
+    def _nearest_on_hull(self, q):
+        a, b = self._hull[:, 0], self._hull[:, 1]  # (H, 2)
+        ab = b - a
+        t = np.clip(np.einsum("mhk,hk->mh", q[:, None] - a[None], ab) / np.einsum("hk,hk->h", ab, ab),
+                    0.0, 1.0)
+        proj = a[None] + t[..., None] * ab[None]  # (M, H, 2)
+        k = np.argmin(np.linalg.norm(proj - q[:, None], axis=-1), axis=1)
+        return proj[np.arange(len(q)), k]
+
+
+def make_weight_function(method, positions, *, domain=None, tessellation=1000, epsilon=1e-3):
+    """Build the weight function for ``method``.
+
+    Parameters
+    ----------
+    method : {"biharmonic", "thin_plate_spline", "barycentric"}
+    positions : (N, 2) float array_like
+    domain, tessellation, epsilon
+        Biharmonic only, see :class:`BiharmonicWeights`.
+
+    Returns
+    -------
+    callable
+        ``(M, 2) -> (M, N)``.
+
+    Raises
+    ------
+    SolverError
+        Unknown method (pointer ``/pose_space/method``), or the method's own errors.
+    """
+    if method == "biharmonic":
+        return BiharmonicWeights(positions, domain, tessellation, epsilon)
+    if method == "thin_plate_spline":
+        return ThinPlateSplineWeights(positions)
+    if method == "barycentric":
+        return BarycentricWeights(positions)
+    raise SolverError(f"unknown weight method {method!r} (biharmonic, thin_plate_spline, barycentric)",
+                      pointer="/pose_space/method")
