@@ -18,10 +18,12 @@ from .model import (
     Correspondence, Deformation, Domain, Image, Part, Path, PathKey, Pose, PoseSource, PoseSpace,
     Rig, Shape, Style, Texture, rig_from_meshes,
 )
+from .solve.interpolator import Interpolator
 
 __all__ = [
     "__version__",
     "Correspondence", "Deformation", "Domain", "Image", "Part", "Path", "PathKey", "Pose",
     "PoseSource", "PoseSpace", "Rig", "Shape", "Style", "Texture", "rig_from_meshes",
     *_error_names,
+    "Interpolator",
 ]

@@ -45,9 +45,9 @@ def rotate(vertices, angle, center=(0.0, 0.0)):
 
 def bend(vertices, angle, pivot_x):
     """Rotate the part of a strip beyond ``x = pivot_x`` by ``angle`` about the pivot, with a
-    short linear blend of angles around the joint (an elbow)."""
+    linear blend of angles over 2.5 units around the joint (an elbow)."""
     x = vertices[:, 0]
-    t = np.clip((x - pivot_x + 0.5) / 1.0, 0.0, 1.0)
+    t = np.clip((x - pivot_x + 1.25) / 2.5, 0.0, 1.0)
     out = np.empty_like(vertices)
     for k in range(len(vertices)):
         out[k] = rotate(vertices[k:k + 1], angle * t[k], center=(pivot_x, 0.5))[0]
