@@ -17,7 +17,7 @@ from ..model.style import blend_styles
 from .frame import Frame, PartFrame
 from .limits import shear_limited_weights, texture_weights
 from .polar import rotation_angles_and_shears
-from .rigid import RigidSolver, rotation_shear_targets
+from .rigid import RigidSolver
 from .weights import make_weight_function, sanitize_points
 
 __all__ = ["Interpolator", "PartInterpolator", "MODES"]
@@ -96,8 +96,7 @@ class PartInterpolator:
             wc, wsc = w[s:s + step], ws[s:s + step]
             angles = self.angles @ wc.T  # (T, F)
             shears = (self.shears @ wsc.T).reshape(3, T, len(wc))
-            targets = rotation_shear_targets(angles, shears)
-            chunks.append(self.solver.solve(targets, wc @ self.centroids))
+            chunks.append(self.solver.solve_blend(angles, shears, wc @ self.centroids))
         out = np.concatenate(chunks)
         return out[0] if single else out
 

@@ -120,17 +120,50 @@ class RigidSolver:
         single = targets.ndim == 2
         if single:
             targets = targets[:, :, None]
-        F = targets.shape[2]
-        # gradient targets of x are (A00, A01), of y are (A10, A11); stack to (2T, 2F)
-        gx = np.concatenate([targets[0], targets[1]])
-        gy = np.concatenate([targets[2], targets[3]])
-        rhs = self._rhs_op @ np.concatenate([gx, gy], axis=1)
-        sol = self._factor.solve(rhs)
+        T, F = targets.shape[1:]
+        g = np.empty((2 * T, 2 * F))
+        # gradient targets of x are (A00, A01), of y (A10, A11): columns [x frames | y frames]
+        g[:T, :F], g[T:, :F], g[:T, F:], g[T:, F:] = targets
+        return self._finish(g, centroids, single)
+
+    def solve_blend(self, angles, shears, centroids) -> np.ndarray:
+        """Like :meth:`solve` with targets ``R(α) S`` built in place (the per-frame fast path).
+
+        Parameters
+        ----------
+        angles : (T, F) float ndarray
+        shears : (3, T, F) float ndarray
+            ``(S00, S01, S11)``.
+        centroids : (F, 2) float ndarray
+
+        Returns
+        -------
+        (F, V, 2) float ndarray
+        """
+        T, F = angles.shape
+        c, s = np.cos(angles), np.sin(angles)
+        s00, s01, s11 = shears
+        g = np.empty((2 * T, 2 * F))
+        tmp = np.empty((T, F))
+        # A = R(α) S: A00 = c s00 - s s01, A01 = c s01 - s s11, A10 = s s00 + c s01,
+        # A11 = s s01 + c s11, written straight into the right-hand-side layout
+        np.multiply(c, s00, out=g[:T, :F]); np.multiply(s, s01, out=tmp); g[:T, :F] -= tmp  # noqa: E702
+        np.multiply(c, s01, out=g[T:, :F]); np.multiply(s, s11, out=tmp); g[T:, :F] -= tmp  # noqa: E702
+        np.multiply(s, s00, out=g[:T, F:]); np.multiply(c, s01, out=tmp); g[:T, F:] += tmp  # noqa: E702
+        np.multiply(s, s01, out=g[T:, F:]); np.multiply(c, s11, out=tmp); g[T:, F:] += tmp  # noqa: E702
+        return self._finish(g, centroids, False)
+
+    def _finish(self, g, centroids, single):
+        F = g.shape[1] // 2
+        sol = self._factor.solve(self._rhs_op @ g)  # (V-1, 2F)
         V = self.vertex_count
-        out = np.zeros((F, V, 2))
+        out = np.empty((F, V, 2))
+        out[:, 0] = 0.0
         out[:, 1:, 0] = sol[:, :F].T
         out[:, 1:, 1] = sol[:, F:].T
-        shift = np.asarray(centroids, dtype=np.float64).reshape(F, 2) - self.centroid_weights @ out
+        m = self.centroid_weights
+        shift = np.asarray(centroids, dtype=np.float64).reshape(F, 2)
+        shift = shift - np.stack([sol[:, :F].T @ m[1:], sol[:, F:].T @ m[1:]], axis=-1)
         out += shift[:, None, :]
         return out[0] if single else out
 
