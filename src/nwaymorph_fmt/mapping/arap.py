@@ -118,17 +118,7 @@ class ArapDeformer:
         self._G1 = SpdFactor(G_f[:, self._dof_free], what="ARAP similarity step")
 
     def similarity_step(self, targets) -> np.ndarray:
-        """Step 1 only: the similarity-invariant deformation.
-
-        Parameters
-        ----------
-        targets : (H, 2) float array_like
-            Handle positions, in the order of ``handles``.
-
-        Returns
-        -------
-        (V, 2) float ndarray
-        """
+        """Step 1 only (the similarity-invariant deformation); arguments as :meth:`__call__`."""
         q = self._sanitize_targets(targets)
         out = np.empty_like(self.rest)
         out[self.handles] = q
