@@ -6,7 +6,7 @@ import pytest
 from nwaymorph_fmt.errors import DegenerateGeometryError, MappingError
 from nwaymorph_fmt.mapping.arap import ArapDeformer, arap_deform
 from nwaymorph_fmt.solve.operators import signed_areas
-from solve.meshes import blob, rotate, strip
+from ..solve.meshes import blob, rotate, strip
 
 
 def _ends(v):
