@@ -1,0 +1,38 @@
+"""Draw wave.svg: an arm waving, its four poses laid out on a line of the pose space.
+
+Poses at u = 0, 1, 2, 3 (v = 0) are collinear: a thin-plate spline over the pose points has
+no unique solution there, the biharmonic pose-space weights are fine. The path sweeps back and
+forth along the line.
+
+    python examples/wave/make_wave.py      # writes examples/wave/wave.svg
+"""
+
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from drawing_kit import arm_outline, hex_color, polygon_path, write_layers_svg  # noqa: E402
+
+ARM = {"fill": hex_color((0.95, 0.72, 0.55)), "stroke": hex_color((0.5, 0.3, 0.2)), "stroke-width": "2.5"}
+SHOULDER = np.array([180.0, 380.0])
+
+
+POSES = {  # shoulder, elbow, wrist angles (radians; y down, so negative is up)
+    "rest": ((0.0, 0.0), (-0.25, -0.3, -0.2)),
+    "raise": ((1.0, 0.0), (-0.9, -0.7, -0.3)),
+    "wave_left": ((2.0, 0.0), (-1.2, -0.9, -0.6)),
+    "wave_right": ((3.0, 0.0), (-1.0, -0.2, 0.5)),
+}
+
+
+def layers():
+    return [{"id": name, "label": name.replace("_", " ").capitalize(), "position": pos,
+             "parts": [("arm", polygon_path(arm_outline(SHOULDER, *angles)), ARM)]} for name, (pos, angles) in POSES.items()]
+
+
+if __name__ == "__main__":
+    target = Path(__file__).with_name("wave.svg")
+    write_layers_svg(target, 512, 512, layers(), title="A waving arm, poses on a line")
+    print(f"wrote {target}")
