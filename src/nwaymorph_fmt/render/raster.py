@@ -1,0 +1,332 @@
+"""Rasterising frames with skia: vector outlines and blended textured meshes.
+
+Every part is drawn in the rig's draw order onto a premultiplied 32-bit float surface:
+
+- a **vector** part (no pose has a texture) is its boundary loops as one anti-aliased path,
+  filled with the non-zero winding rule (holes wind the other way, see
+  :class:`~nwaymorph_fmt.model.part.Part`), then stroked (SVG defaults: butt caps, miter
+  joins, miter limit 4), both inside one layer carrying the part's opacity;
+- a **textured** part is its triangle mesh drawn with ``drawVertices`` once per pose that has
+  a texture, each pass sampling that pose's image at its own rest ``uv`` and scaled by its
+  texture weight, added (``kPlus``) into one layer. All passes rasterise the same triangles,
+  so they cover exactly the same pixels: the weighted sum is seamless and an interior pixel of
+  opaque textures sums to alpha 1 (the float surface keeps the weights exact). The mesh is not
+  anti-aliased at its outline; use ``supersample`` for smooth edges.
+
+The float result is box-filtered when supersampled, then un-premultiplied and rounded to
+straight-alpha 8-bit RGBA, the form PNG stores.
+"""
+
+from __future__ import annotations
+
+import io
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import skia
+
+from ..errors import ExportError, LimitError
+from ..io.atomic import write_bytes_atomic
+from ..model.rig import boundary_loops
+from .assets import decode_image
+
+__all__ = ["Viewport", "fit_viewport", "Renderer", "render_frame", "encode_png", "save_png", "to_straight_rgba8",
+           "MAX_OUTPUT_PIXELS"]
+
+MAX_OUTPUT_PIXELS = 16384 * 16384
+_MAX_INDEXED_VERTICES = 65535  # skia's vertex indices are 16-bit
+
+
+@dataclass(frozen=True, slots=True)
+class Viewport:
+    """How canvas units map to output pixels: ``pixel = canvas * scale + offset``."""
+
+    width: int
+    height: int
+    scale: float
+    offset: tuple[float, float] = (0.0, 0.0)
+
+
+def fit_viewport(canvas_size, size=None, scale=None) -> Viewport:
+    """The viewport for a canvas and the requested output size or scale.
+
+    Parameters
+    ----------
+    canvas_size : (float, float)
+        The rig canvas width and height in canvas units.
+    size : (int, int), optional
+        Output width and height in pixels. Without ``scale`` the canvas is fitted into it
+        (uniform scale, centred).
+    scale : float, optional
+        Pixels per canvas unit. Without ``size`` the output is the scaled canvas (rounded up);
+        with it the scaled canvas is centred in ``size``.
+
+    Returns
+    -------
+    Viewport
+
+    Raises
+    ------
+    ExportError
+        For non-positive sizes or scales.
+    LimitError
+        For outputs above ``MAX_OUTPUT_PIXELS``.
+    """
+    cw, ch = (float(v) for v in canvas_size)
+    if not (cw > 0 and ch > 0 and math.isfinite(cw) and math.isfinite(ch)):
+        raise ExportError(f"canvas size must be positive, not {cw}x{ch}")
+    if scale is not None and not (math.isfinite(float(scale)) and float(scale) > 0):
+        raise ExportError(f"scale must be a positive number, not {scale!r}")
+    if size is None:
+        s = 1.0 if scale is None else float(scale)
+        w, h = max(1, math.ceil(cw * s - 1e-9)), max(1, math.ceil(ch * s - 1e-9))
+    else:
+        w, h = (int(v) for v in size)
+        if w <= 0 or h <= 0:
+            raise ExportError(f"output size must be positive, not {w}x{h}")
+        s = min(w / cw, h / ch) if scale is None else float(scale)
+    if w * h > MAX_OUTPUT_PIXELS:
+        raise LimitError(f"output of {w}x{h} pixels is too large")
+    return Viewport(w, h, s, (0.5 * (w - cw * s), 0.5 * (h - ch * s)))
+
+
+def _points(xy):
+    return [skia.Point(float(x), float(y)) for x, y in xy]
+
+
+def _color4f(rgba, alpha=1.0):
+    r, g, b, a = rgba
+    return skia.Color4f(float(r), float(g), float(b), float(a) * alpha)
+
+
+@dataclass(slots=True)
+class _Texture:
+    pose: int
+    shader: skia.Shader
+    texs: list  # skia.Point per (indexed or expanded) vertex
+
+
+@dataclass(slots=True)
+class _PartPlan:
+    id: str
+    loops: list
+    triangles: np.ndarray
+    textures: list  # of _Texture; empty for a vector part
+
+
+class Renderer:
+    """Renders frames of one rig; decodes textures once and reuses them across frames.
+
+    Parameters
+    ----------
+    rig : Rig
+    size, scale
+        See :func:`fit_viewport`; default the canvas at 1 pixel per unit.
+    supersample : int
+        Render at this many times the resolution and box-filter down (1 = off).
+    background : (r, g, b, a) floats in [0, 1], optional
+        Default transparent.
+    base_dir : str or os.PathLike, optional
+        Folder for relative image files.
+
+    Raises
+    ------
+    ExportError
+        For bad options.
+    RigFormatError, UnsafeInputError, LimitError
+        For image assets that cannot be decoded safely.
+    """
+
+    def __init__(self, rig, *, size=None, scale=None, supersample=1, background=None, base_dir=None):
+        self.rig = rig
+        self.viewport = fit_viewport((rig.canvas.width, rig.canvas.height), size, scale)
+        if int(supersample) != supersample or not 1 <= int(supersample) <= 8:
+            raise ExportError(f"supersample must be an integer from 1 to 8, not {supersample!r}")
+        self.supersample = int(supersample)
+        if background is not None and (len(background) != 4 or not all(0.0 <= float(c) <= 1.0 for c in background)):
+            raise ExportError(f"background must be 4 numbers in [0, 1], not {background!r}")
+        self.background = None if background is None else tuple(float(c) for c in background)
+        self._images: dict[str, tuple[skia.Image, float, float]] = {}
+        self._base_dir = base_dir
+        self._plans = [self._plan(part) for part in rig.parts_in_draw_order()]
+        w, h = self.viewport.width * self.supersample, self.viewport.height * self.supersample
+        if w * h > MAX_OUTPUT_PIXELS:
+            raise LimitError(f"supersampled surface of {w}x{h} pixels is too large")
+        self._info = skia.ImageInfo.Make(w, h, skia.ColorType.kRGBA_F32_ColorType, skia.AlphaType.kPremul_AlphaType)
+        self._surface = skia.Surface.MakeRaster(self._info)
+        if self._surface is None:
+            raise ExportError(f"cannot allocate a {w}x{h} drawing surface")
+
+    # -- preparation -------------------------------------------------------------------------
+
+    def _image(self, image_id, where):
+        if image_id not in self._images:
+            try:
+                asset_index, asset = next((i, a) for i, a in enumerate(self.rig.assets) if a.id == image_id)
+            except StopIteration:
+                raise ExportError(f"texture refers to unknown image {image_id!r}", pointer=where) from None
+            rgba = decode_image(asset, self._base_dir, pointer=f"/assets/{asset_index}")
+            # premultiply so bilinear filtering does not bleed colour from transparent texels
+            a = rgba[..., 3:4].astype(np.uint16)
+            premul = np.concatenate([(rgba[..., :3] * a + 127) // 255, a], axis=-1).astype(np.uint8)
+            img = skia.Image.fromarray(np.ascontiguousarray(premul), colorType=skia.ColorType.kRGBA_8888_ColorType,
+                                       alphaType=skia.AlphaType.kPremul_AlphaType)
+            img = img.withDefaultMipmaps()
+            # uv is in the declared pixel size; rescale if the file's size differs
+            sx = rgba.shape[1] / asset.width if asset.width else 1.0
+            sy = rgba.shape[0] / asset.height if asset.height else 1.0
+            self._images[image_id] = (img, sx, sy)
+        return self._images[image_id]
+
+    def _plan(self, part):
+        pindex = self.rig.parts.index(part)
+        loops = part.boundary or (boundary_loops(part.triangles) if len(part.triangles) else [])
+        expand = part.vertex_count > _MAX_INDEXED_VERTICES
+        textures = []
+        sampling = skia.SamplingOptions(skia.FilterMode.kLinear, skia.MipmapMode.kLinear)
+        for i, pose in enumerate(self.rig.poses):
+            shape = part.shapes.get(pose.id)
+            if shape is None or shape.texture is None:
+                continue
+            where = f"/parts/{pindex}/shapes/{pose.id}/texture"
+            img, sx, sy = self._image(shape.texture.image, where)
+            uv = shape.texture.uv * (sx, sy)
+            if expand:
+                uv = uv[part.triangles.reshape(-1)]
+            shader = img.makeShader(skia.TileMode.kClamp, skia.TileMode.kClamp, sampling)
+            textures.append(_Texture(i, shader, _points(uv)))
+        return _PartPlan(part.id, [np.asarray(l) for l in loops], part.triangles, textures)
+
+    # -- drawing -----------------------------------------------------------------------------
+
+    def _outline(self, plan, vertices):
+        path = skia.Path()
+        path.setFillType(skia.PathFillType.kWinding)
+        for loop in plan.loops:
+            if len(loop) >= 2:
+                path.addPoly(_points(vertices[loop]), True)
+        return path
+
+    def _stroke(self, canvas, path, style):
+        if style.stroke is None or style.stroke_width <= 0:
+            return
+        paint = skia.Paint(AntiAlias=True, Style=skia.Paint.kStroke_Style, StrokeWidth=float(style.stroke_width),
+                           StrokeCap=skia.Paint.kButt_Cap, StrokeJoin=skia.Paint.kMiter_Join, StrokeMiter=4.0)
+        paint.setColor4f(_color4f(style.stroke))
+        canvas.drawPath(path, paint)
+
+    def _draw_textures(self, canvas, plan, vertices, weights):
+        w = np.array([max(float(weights[t.pose]), 0.0) if t.pose < len(weights) else 0.0 for t in plan.textures])
+        if w.sum() <= 0.0:
+            return
+        w = w / w.sum()  # poses without a texture do not dim the others
+        if len(vertices) > _MAX_INDEXED_VERTICES:
+            positions, indices = _points(vertices[plan.triangles.reshape(-1)]), None
+        else:
+            positions, indices = _points(vertices), plan.triangles.reshape(-1).tolist()
+        for tex, wi in zip(plan.textures, w):
+            if wi <= 0.0:
+                continue
+            mesh = skia.Vertices(skia.Vertices.kTriangles_VertexMode, positions, tex.texs, None, indices)
+            paint = skia.Paint(Shader=tex.shader, BlendMode=skia.BlendMode.kPlus)
+            paint.setAlphaf(float(wi))
+            canvas.drawVertices(mesh, paint)
+
+    def _draw_part(self, canvas, plan, part_frame):
+        style = part_frame.style
+        vertices = np.asarray(part_frame.vertices, dtype=np.float64).reshape(-1, 2)
+        if not np.all(np.isfinite(vertices)):
+            raise ExportError(f"part {plan.id!r} has non-finite vertices in this frame")
+        if style.opacity <= 0.0:
+            return
+        layer = skia.Paint()
+        layer.setAlphaf(float(style.opacity))
+        canvas.saveLayer(None, layer)
+        path = self._outline(plan, vertices)
+        if plan.textures:
+            self._draw_textures(canvas, plan, vertices, np.asarray(part_frame.texture_weights, dtype=np.float64))
+        elif style.fill is not None:
+            paint = skia.Paint(AntiAlias=True)
+            paint.setColor4f(_color4f(style.fill))
+            canvas.drawPath(path, paint)
+        self._stroke(canvas, path, style)
+        canvas.restore()
+
+    def render_premultiplied(self, frame) -> np.ndarray:
+        """Render ``frame`` to premultiplied float RGBA at the output size.
+
+        Returns
+        -------
+        (H, W, 4) float32 ndarray
+            Premultiplied, in [0, 1], after supersampling.
+        """
+        canvas = self._surface.getCanvas()
+        canvas.resetMatrix()
+        canvas.clear(skia.Color4f(0, 0, 0, 0) if self.background is None else _color4f(self.background))
+        vp, k = self.viewport, self.supersample
+        canvas.translate(vp.offset[0] * k, vp.offset[1] * k)
+        canvas.scale(vp.scale * k, vp.scale * k)
+        for plan in self._plans:
+            part_frame = frame.parts.get(plan.id)
+            if part_frame is not None:
+                self._draw_part(canvas, plan, part_frame)
+        pixels = self._surface.makeImageSnapshot().toarray(colorType=skia.ColorType.kRGBA_F32_ColorType,
+                                                            alphaType=skia.AlphaType.kPremul_AlphaType)
+        if k > 1:
+            pixels = pixels.reshape(vp.height, k, vp.width, k, 4).mean(axis=(1, 3), dtype=np.float32)
+        return np.clip(pixels, 0.0, 1.0)
+
+    def render(self, frame) -> np.ndarray:
+        """Render ``frame`` to straight-alpha 8-bit RGBA.
+
+        Returns
+        -------
+        (H, W, 4) uint8 ndarray
+        """
+        return to_straight_rgba8(self.render_premultiplied(frame))
+
+
+def to_straight_rgba8(premultiplied) -> np.ndarray:
+    """Premultiplied float RGBA (H, W, 4) in [0, 1] -> straight-alpha uint8 RGBA (H, W, 4)."""
+    p = np.asarray(premultiplied, dtype=np.float32)
+    alpha = p[..., 3:4]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        rgb = np.where(alpha > 0.0, p[..., :3] / alpha, 0.0)
+    out = np.concatenate([np.clip(rgb, 0.0, 1.0), alpha], axis=-1)
+    return np.round(out * 255.0).astype(np.uint8)
+
+
+def render_frame(rig, frame, *, size=None, scale=None, supersample=1, background=None, base_dir=None) -> np.ndarray:
+    """Render one frame of ``rig`` to straight-alpha RGBA pixels.
+
+    Parameters
+    ----------
+    rig : Rig
+    frame : Frame
+    size, scale, supersample, background, base_dir
+        See :class:`Renderer`.
+
+    Returns
+    -------
+    (H, W, 4) uint8 ndarray
+    """
+    return Renderer(rig, size=size, scale=scale, supersample=supersample, background=background,
+                    base_dir=base_dir).render(frame)
+
+
+def encode_png(rgba) -> bytes:
+    """PNG bytes of an (H, W, 4) uint8 RGBA array; deterministic (no time stamps or text chunks)."""
+    from PIL import Image as PILImage
+
+    arr = np.ascontiguousarray(np.asarray(rgba, dtype=np.uint8))
+    if arr.ndim != 3 or arr.shape[2] != 4:
+        raise ExportError(f"expected an (H, W, 4) RGBA array, got shape {arr.shape}")
+    buf = io.BytesIO()
+    PILImage.fromarray(arr).save(buf, format="PNG", compress_level=6)
+    return buf.getvalue()
+
+
+def save_png(path, rgba) -> None:
+    """Write an (H, W, 4) uint8 RGBA array to ``path`` as PNG, atomically."""
+    write_bytes_atomic(path, encode_png(rgba))
