@@ -1,0 +1,43 @@
+"""Baking a path into a clip with one batched solve."""
+
+import numpy as np
+import pytest
+
+from nwaymorph_fmt.anim import bake, frame_durations
+from nwaymorph_fmt.errors import ExportError
+from nwaymorph_fmt.render.samples import grid_rig, linear_blend_frame
+
+
+class _CountingInterpolator:
+    """Weights = barycentric along the u axis between the two grid poses; counts calls."""
+
+    def __init__(self, rig):
+        self.rig, self.calls = rig, []
+
+    def frames(self, points):
+        self.calls.append(np.array(points))
+        return [linear_blend_frame(self.rig, [1 - u, u], point=(u, v)) for u, v in points]
+
+
+def test_bake_samples_once_and_keeps_timing():
+    rig = grid_rig(fps=10, duration=1.0)
+    interp = _CountingInterpolator(rig)
+    clip = bake(rig, "sweep", interpolator=interp)
+    assert len(interp.calls) == 1 and len(clip.frames) == 11
+    np.testing.assert_allclose(clip.times, np.arange(11) / 10)
+    np.testing.assert_allclose(clip.points[[0, 5, 10]], [[0, 0], [0.5, 0], [1, 0]], atol=1e-12)
+    assert clip.frames[0].point == (0.0, 0.0) and clip.duration == pytest.approx(1.1)
+    assert bake(rig, "sweep", fps=4, interpolator=interp).fps == 4.0
+
+
+def test_frame_durations_add_up():
+    d = frame_durations(24, 24)
+    assert d.sum() == 1000 and set(d) <= {41, 42}
+    assert list(frame_durations(3, 30, 100)) == [3, 4, 3]
+
+
+def test_unknown_path_is_an_export_error():
+    rig = grid_rig()
+    with pytest.raises(ExportError) as info:
+        bake(rig, "nope", interpolator=_CountingInterpolator(rig))
+    assert "sweep" in str(info.value)

@@ -1,0 +1,136 @@
+"""The renderer against closed forms: coverage, texture reproduction, blending, seams."""
+
+import io
+
+import numpy as np
+import pytest
+from PIL import Image as PILImage
+
+from nwaymorph_fmt.errors import ExportError
+from nwaymorph_fmt.model import Image, Style, Texture, rig_from_meshes
+from nwaymorph_fmt.render import Renderer, encode_png, fit_viewport, render_frame, save_png
+from nwaymorph_fmt.render.samples import grid_mesh, grid_rig, linear_blend_frame, png_data_uri
+
+
+def _square_rig(x0, y0, x1, y1, canvas=40, cells=1, style=None, part_id="body"):
+    v, t = grid_mesh(cells, cells, x1 - x0, y1 - y0, (x0, y0))
+    rig = rig_from_meshes(t, {"a": v, "b": v}, {"a": (0, 0), "b": (1, 0)}, part_id=part_id,
+                          style=style or Style(fill=(1, 0, 0, 1)))
+    rig.canvas.width = rig.canvas.height = canvas
+    return rig
+
+
+def _one(rig, **kw):
+    return render_frame(rig, linear_blend_frame(rig, [1.0, 0.0]), **kw)
+
+
+def test_filled_square_covers_exactly_its_pixels():
+    img = _one(_square_rig(10, 12, 30, 25))
+    inside = np.zeros((40, 40), bool)
+    inside[12:25, 10:30] = True
+    assert np.all(img[inside] == [255, 0, 0, 255])
+    assert np.all(img[~inside][:, 3] == 0)
+
+
+def test_half_pixel_edges_are_antialiased_to_half_coverage():
+    img = _one(_square_rig(10.5, 10, 20.5, 20))
+    edges = img[10:20, [10, 20], 3].astype(int)
+    assert np.abs(edges - 128).max() <= 1  # skia's coverage is quantised: 127 or 128
+    assert np.all(img[10:20, 11:20, 3] == 255)
+    assert img[..., 3].astype(float).sum() / 255 == pytest.approx(100, abs=0.2)
+    # supersampling keeps the coverage of an axis-aligned edge
+    ss = _one(_square_rig(10.5, 10, 20.5, 20), supersample=4)
+    assert abs(int(ss[15, 10, 3]) - 128) <= 1
+
+
+def test_holes_are_left_empty():
+    v, t = grid_mesh(3, 3, 30, 30, (5, 5))
+    t = np.array([tri for tri in t if not (v[tri].mean(0) > 15).all() or not (v[tri].mean(0) < 25).all()])
+    rig = rig_from_meshes(t, {"a": v, "b": v}, {"a": (0, 0), "b": (1, 0)}, style=Style(fill=(0, 0, 1, 1)))
+    assert len(rig.parts[0].boundary) == 2
+    rig.canvas.width = rig.canvas.height = 40
+    img = _one(rig)
+    assert np.all(img[16:24, 16:24, 3] == 0)
+    assert np.all(img[6:14, 6:34, 3] == 255)
+
+
+def test_draw_order_opacity_and_stroke():
+    back = _square_rig(0, 0, 20, 20, style=Style(fill=(1, 0, 0, 1)), part_id="back")
+    front = _square_rig(10, 10, 30, 30, style=Style(fill=(0, 1, 0, 1), opacity=0.5), part_id="front")
+    back.parts.append(front.parts[0])
+    back.parts[1].draw_order, back.parts[0].draw_order = 0, 1  # red on top of green
+    img = _one(back)
+    assert tuple(img[15, 15]) == (255, 0, 0, 255)
+    assert tuple(img[25, 25]) == (0, 255, 0, 128)
+    stroked = _one(_square_rig(10, 10, 30, 30, style=Style(fill=None, stroke=(0, 0, 0, 1), stroke_width=2)))
+    assert stroked[20, 9, 3] == 255 and stroked[20, 10, 3] == 255  # 1 px each side of x = 10
+    assert stroked[20, 8, 3] == 0 and stroked[20, 20, 3] == 0
+
+
+def _textured_square(images, n=16, offset=0):
+    v, t = grid_mesh(4, 4, n, n, (offset, offset))
+    rig = rig_from_meshes(t, {"a": v, "b": v}, {"a": (0, 0), "b": (1, 0)})
+    rig.canvas.width = rig.canvas.height = n + 2 * offset
+    for (pid, shape), img in zip(rig.parts[0].shapes.items(), images):
+        rig.assets.append(Image(id=f"i{pid}", uri=png_data_uri(img), width=n, height=n))
+        shape.texture = Texture(f"i{pid}", v - offset)
+    return rig
+
+
+def test_textured_quad_reproduces_its_texture():
+    rng = np.random.default_rng(1)
+    tex = rng.integers(0, 256, (16, 16, 4), dtype=np.uint8)
+    tex[..., 3] = 255
+    rig = _textured_square([tex, tex])
+    np.testing.assert_array_equal(_one(rig), tex)
+
+
+def test_two_textures_half_and_half_give_the_average():
+    rng = np.random.default_rng(2)
+    a = rng.integers(0, 256, (16, 16, 4), dtype=np.uint8)
+    b = rng.integers(0, 256, (16, 16, 4), dtype=np.uint8)
+    a[..., 3] = b[..., 3] = 255
+    rig = _textured_square([a, b])
+    img = render_frame(rig, linear_blend_frame(rig, [0.5, 0.5]))
+    expected = (a.astype(float) + b.astype(float)) / 2
+    assert np.abs(img.astype(float) - expected).max() <= 1.0
+    # weights 0.3 / 0.7, and texture weights independent of shape weights
+    img = render_frame(rig, linear_blend_frame(rig, [1.0, 0.0], texture_weights=[0.3, 0.7]))
+    assert np.abs(img.astype(float) - (0.3 * a + 0.7 * b)).max() <= 1.0
+
+
+def test_no_seams_interior_of_a_bent_textured_mesh_is_opaque():
+    rig = grid_rig(cells=24, size=64.0, textured=True, bend=0.6)
+    for w in ([1, 0], [0.37, 0.63], [0.5, 0.5]):
+        img = render_frame(rig, linear_blend_frame(rig, w), scale=1.7, supersample=1)
+        alpha = img[..., 3]
+        covered = alpha > 0
+        # erode the covered region by 2 px: what remains is the interior, with many triangle edges
+        interior = covered.copy()
+        for dy in range(-2, 3):
+            for dx in range(-2, 3):
+                interior &= np.roll(np.roll(covered, dy, 0), dx, 1)
+        assert interior.sum() > 5000
+        assert np.all(alpha[interior] == 255)
+
+
+def test_background_viewport_and_fit():
+    rig = _square_rig(0, 0, 40, 40, canvas=40)
+    img = _one(rig, size=(80, 40), background=(0, 0, 1, 1))
+    assert img.shape == (40, 80, 4)
+    assert tuple(img[20, 10]) == (0, 0, 255, 255) and tuple(img[20, 40]) == (255, 0, 0, 255)
+    vp = fit_viewport((100, 50), size=(50, 50))
+    assert vp.scale == 0.5 and vp.offset == (0.0, 12.5)
+    assert fit_viewport((10, 10), scale=2.5).width == 25
+    with pytest.raises(ExportError):
+        fit_viewport((10, 10), size=(0, 4))
+    with pytest.raises(ExportError):
+        Renderer(rig, supersample=0)
+
+
+def test_png_round_trip_is_deterministic(tmp_path):
+    img = render_frame(*(lambda r: (r, linear_blend_frame(r, [0.4, 0.6])))(grid_rig(textured=True)))
+    assert encode_png(img) == encode_png(img.copy())
+    save_png(tmp_path / "a.png", img)
+    back = np.asarray(PILImage.open(io.BytesIO((tmp_path / "a.png").read_bytes())))
+    np.testing.assert_array_equal(back, img)
