@@ -5,18 +5,19 @@ import pytest
 
 from nwaymorph_fmt.anim import bake, frame_durations
 from nwaymorph_fmt.errors import ExportError
-from nwaymorph_fmt.render.samples import grid_rig, linear_blend_frame
+from nwaymorph_fmt.render.samples import TwoPoseBlend, grid_rig
 
 
-class _CountingInterpolator:
-    """Weights = barycentric along the u axis between the two grid poses; counts calls."""
+class _CountingInterpolator(TwoPoseBlend):
+    """TwoPoseBlend that records each batch it is asked for."""
 
     def __init__(self, rig):
-        self.rig, self.calls = rig, []
+        super().__init__(rig)
+        self.calls = []
 
     def frames(self, points):
         self.calls.append(np.array(points))
-        return [linear_blend_frame(self.rig, [1 - u, u], point=(u, v)) for u, v in points]
+        return super().frames(points)
 
 
 def test_bake_samples_once_and_keeps_timing():

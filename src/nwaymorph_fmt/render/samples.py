@@ -17,7 +17,7 @@ from ..model.style import blend_styles
 from ..solve.frame import Frame, PartFrame
 from .raster import encode_png
 
-__all__ = ["grid_mesh", "checker_image", "png_data_uri", "grid_rig", "linear_blend_frame"]
+__all__ = ["grid_mesh", "checker_image", "png_data_uri", "grid_rig", "linear_blend_frame", "TwoPoseBlend"]
 
 
 def grid_mesh(cells_x, cells_y, width, height, origin=(0.0, 0.0)):
@@ -126,3 +126,30 @@ def linear_blend_frame(rig, weights, texture_weights=None, point=(0.0, 0.0)) -> 
         parts[part.id] = PartFrame(vertices=vertices, style=blend_styles([s.style for s in shapes], w),
                                    texture_weights=tw.copy())
     return Frame(point=(float(point[0]), float(point[1])), weights=w.copy(), parts=parts)
+
+
+class TwoPoseBlend:
+    """A solver-free stand-in for ``Interpolator`` on two-pose rigs (previews, tests).
+
+    ``frames(points)`` projects each point on the segment from pose 0 to pose 1 and returns
+    :func:`linear_blend_frame` with the weights ``(1 - s, s)``, ``s`` clipped to [0, 1].
+
+    Raises
+    ------
+    ExportError
+        If the rig does not have exactly two poses at distinct positions.
+    """
+
+    def __init__(self, rig):
+        from ..errors import ExportError
+
+        p = rig.positions
+        if len(p) != 2 or np.allclose(p[0], p[1]):
+            raise ExportError("TwoPoseBlend needs a rig with two poses at distinct positions")
+        self.rig, self._a, self._d = rig, p[0], p[1] - p[0]
+
+    def frames(self, points):
+        """One frame per (u, v) row of ``points`` ((F, 2) array_like)."""
+        pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+        s = np.clip((pts - self._a) @ self._d / (self._d @ self._d), 0.0, 1.0)
+        return [linear_blend_frame(self.rig, [1.0 - si, si], point=tuple(pt)) for si, pt in zip(s, pts)]

@@ -1,0 +1,140 @@
+"""PNG-sequence exporter: a folder of numbered RGBA PNGs and a small JSON index.
+
+``-o walk/`` writes ``walk/<path>_0000.png``, ... and ``walk/index.json``::
+
+    {"format": "nwaymorph-png-sequence", "version": "1.0", "path": "walk", "fps": 24.0,
+     "loop": true, "size": {"w": 256, "h": 256},
+     "frames": [{"file": "walk_0000.png", "time": 0.0, "duration": 42}, ...]}
+
+``duration`` is in milliseconds (rounded so the total is exact). The folder is written in a
+temporary sibling folder and renamed into place, so a failed export leaves the previous folder
+untouched. An existing output folder is replaced only if it is empty or holds a previous PNG
+sequence (its ``index.json`` says so); anything else is refused rather than deleted.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import shutil
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..errors import ExportError
+from ..io.atomic import write_bytes_atomic, write_text_atomic
+from ..render.raster import encode_png
+from .raster_common import RasterOptions, render_clip
+
+__all__ = ["PngSequenceExporter", "PngSequenceOptions", "INDEX_NAME", "SEQUENCE_FORMAT", "replace_folder"]
+
+INDEX_NAME = "index.json"
+SEQUENCE_FORMAT = "nwaymorph-png-sequence"
+
+
+@dataclass(slots=True)
+class PngSequenceOptions(RasterOptions):
+    """Options of the PNG-sequence exporter (plus :class:`RasterOptions`).
+
+    Attributes
+    ----------
+    name_template : str
+        File name of each frame, formatted with ``path`` (the path id) and ``index``.
+    """
+
+    name_template: str = "{path}_{index:04d}.png"
+
+
+def _is_previous_sequence(folder: Path) -> bool:
+    entries = list(folder.iterdir())
+    if not entries:
+        return True
+    try:
+        index = json.loads((folder / INDEX_NAME).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return False
+    return isinstance(index, dict) and index.get("format") == SEQUENCE_FORMAT
+
+
+@contextlib.contextmanager
+def replace_folder(target):
+    """Yield a temporary folder beside ``target``; on success it replaces ``target``.
+
+    Raises
+    ------
+    ExportError
+        If ``target`` exists and is a file, or a folder that is neither empty nor a previous
+        PNG sequence.
+    """
+    target = Path(target)
+    if target.exists() and not target.is_dir():
+        raise ExportError("output exists and is not a folder", source=str(target))
+    if target.is_dir() and not _is_previous_sequence(target):
+        raise ExportError("output folder is not empty and holds no previous PNG sequence; refusing to replace it",
+                          source=str(target))
+    parent = target.parent if str(target.parent) else Path(".")
+    tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.", suffix=".tmp", dir=parent))
+    try:
+        yield tmp
+        os.chmod(tmp, 0o777 & ~_umask())
+        if target.exists():
+            old = Path(tempfile.mkdtemp(prefix=f".{target.name}.", suffix=".old", dir=parent))
+            os.replace(target, old / "previous")
+            try:
+                os.replace(tmp, target)
+            except BaseException:
+                os.replace(old / "previous", target)
+                raise
+            shutil.rmtree(old, ignore_errors=True)
+        else:
+            os.replace(tmp, target)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+class PngSequenceExporter:
+    """A folder of numbered PNG frames plus ``index.json``."""
+
+    id = "png-sequence"
+    name = "PNG sequence (folder)"
+    extensions: tuple[str, ...] = ()  # a folder: chosen with --format png-sequence or a trailing "/"
+    media_type = "image/png"
+    Options = PngSequenceOptions
+
+    def write(self, clip, out_path, options=None, *, progress=None) -> dict:
+        """Render ``clip`` into the folder ``out_path``; see the module docstring."""
+        opts = options or PngSequenceOptions()
+        try:
+            names = [opts.name_template.format(path=clip.path_id, index=i) for i in range(len(clip.frames))]
+        except (KeyError, IndexError, ValueError) as exc:
+            raise ExportError(f"bad name_template {opts.name_template!r}: {exc}") from None
+        if len(set(names)) != len(names) or any(Path(n).name != n or not n.endswith(".png") for n in names):
+            raise ExportError(f"name_template {opts.name_template!r} must give distinct plain *.png file names")
+        images = render_clip(clip, opts, progress)
+        h, w = images[0].shape[:2]
+        durations = clip.frame_durations(1000)
+        index = {
+            "format": SEQUENCE_FORMAT, "version": "1.0", "path": clip.path_id, "fps": float(clip.fps),
+            "loop": bool(clip.loop), "size": {"w": w, "h": h},
+            "frames": [{"file": n, "time": round(float(t), 9), "duration": int(d)}
+                       for n, t, d in zip(names, clip.times, durations)],
+        }
+        out = Path(out_path)
+        files = []
+        with replace_folder(out) as tmp:
+            for name, im in zip(names, images):
+                data = encode_png(im)
+                write_bytes_atomic(tmp / name, data)
+                files.append({"path": str(out / name), "bytes": len(data)})
+            text = json.dumps(index, indent=1) + "\n"
+            write_text_atomic(tmp / INDEX_NAME, text)
+            files.append({"path": str(out / INDEX_NAME), "bytes": len(text.encode("utf-8"))})
+        return {"format": self.id, "files": files, "frames": len(images), "frame_size": [w, h]}

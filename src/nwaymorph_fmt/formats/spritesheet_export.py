@@ -1,0 +1,211 @@
+"""Spritesheet exporter: a PNG atlas plus TexturePacker "JSON (Hash)" data.
+
+The JSON follows the TexturePacker JSON Hash layout that PixiJS (``Spritesheet``) and Phaser
+(``load.atlas``) read (https://www.codeandweb.com/texturepacker/documentation/file-formats),
+with Aseprite's additions (https://www.aseprite.org/docs/cli/#format, ``doc_exporter.cpp``)::
+
+    {"frames": {"walk_000": {"frame": {"x", "y", "w", "h"}, "rotated": false, "trimmed": true,
+                             "spriteSourceSize": {"x", "y", "w", "h"}, "sourceSize": {"w", "h"},
+                             "duration": 42}},
+     "animations": {"walk": ["walk_000", ...]},
+     "meta": {"app", "version", "image", "format": "RGBA8888", "size": {"w", "h"}, "scale": "1",
+              "frameTags": [{"name": "walk", "from": 0, "to": 47, "direction": "forward"}]}}
+
+Frames are never rotated; ``trimmed`` says whether a frame was cropped to its visible pixels
+(``spriteSourceSize`` is then the crop inside the ``sourceSize`` frame). ``duration`` is the
+frame's display time in milliseconds (rounded so the total is exact). Frames are packed in
+order on shelves (rows) no wider than ``max_width``, with ``padding`` transparent pixels
+between frames and at the atlas border.
+
+``-o sheet.png`` writes ``sheet.png`` and ``sheet.json`` beside it (``-o sheet.json`` too).
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import ExportError
+from ..io.atomic import atomic_write
+from ..render.raster import encode_png
+from .exporter import file_entry
+from .raster_common import RasterOptions, output_suffix, render_clip
+
+__all__ = ["SpritesheetExporter", "SpritesheetOptions", "trim_box", "shelf_pack", "sheet_document"]
+
+
+@dataclass(slots=True)
+class SpritesheetOptions(RasterOptions):
+    """Options of the spritesheet exporter (plus :class:`RasterOptions`).
+
+    Attributes
+    ----------
+    padding : int
+        Transparent pixels between frames and around the atlas (2, as TexturePacker).
+    max_width : int
+        Widest atlas allowed; frames wrap to a new row beyond it.
+    trim : bool
+        Crop each frame to its visible pixels (``trimmed`` and ``spriteSourceSize`` record it).
+    name_template : str
+        Frame key, formatted with ``path`` (the path id) and ``index``; ``"{index}"`` gives the
+        keys ``"0"``, ``"1"``, ... that Phaser's ``createFromAseprite`` looks up.
+    anchor : (float, float) or None
+        Written as every frame's ``anchor`` (pivot as a fraction of ``sourceSize``; PixiJS and
+        Phaser read it). Default: none written (top-left).
+    """
+
+    padding: int = 2
+    max_width: int = 4096
+    trim: bool = True
+    name_template: str = "{path}_{index:03d}"
+    anchor: tuple[float, float] | None = None
+
+
+def trim_box(rgba):
+    """The bounding box of the pixels with alpha > 0.
+
+    Parameters
+    ----------
+    rgba : (H, W, 4) uint8 ndarray
+
+    Returns
+    -------
+    (x, y, w, h) : tuple of int
+        ``(0, 0, 1, 1)`` for a fully transparent frame (sprites need at least one pixel).
+    """
+    alpha = np.asarray(rgba)[..., 3] > 0
+    rows, cols = np.flatnonzero(alpha.any(axis=1)), np.flatnonzero(alpha.any(axis=0))
+    if len(rows) == 0:
+        return 0, 0, 1, 1
+    return int(cols[0]), int(rows[0]), int(cols[-1] - cols[0] + 1), int(rows[-1] - rows[0] + 1)
+
+
+def shelf_pack(sizes, padding, max_width):
+    """Place rectangles in order on rows no wider than ``max_width``.
+
+    Parameters
+    ----------
+    sizes : (F, 2) int array_like
+        Width and height of each rectangle.
+    padding : int
+        Gap between rectangles and to the atlas border.
+    max_width : int
+
+    Returns
+    -------
+    positions : (F, 2) int ndarray
+        Top-left corner of each rectangle.
+    atlas : (int, int)
+        Atlas width and height.
+
+    Raises
+    ------
+    ExportError
+        If one rectangle plus its border padding is wider than ``max_width``.
+    """
+    sizes = np.asarray(sizes, dtype=np.int64).reshape(-1, 2)
+    positions = np.zeros_like(sizes)
+    x = y = padding
+    row_h = width = 0
+    for i, (w, h) in enumerate(sizes):
+        if w + 2 * padding > max_width:
+            raise ExportError(f"a {w} px wide frame does not fit in max_width {max_width} with padding {padding}")
+        if x > padding and x + w + padding > max_width:
+            x, y, row_h = padding, y + row_h + padding, 0
+        positions[i] = (x, y)
+        x += w + padding
+        row_h = max(row_h, int(h))
+        width = max(width, x)
+    return positions, (int(width), int(y + row_h + padding))
+
+
+def _rect(x, y, w, h):
+    return {"x": int(x), "y": int(y), "w": int(w), "h": int(h)}
+
+
+def sheet_document(names, frames_xywh, boxes, source_size, durations, *, image, atlas_size, path_id, trimmed,
+                   anchor=None, app="nwaymorph_fmt", version="1.0"):
+    """The TexturePacker JSON Hash (with Aseprite and PixiJS additions) as a dict.
+
+    Parameters
+    ----------
+    names : list of str, length F
+    frames_xywh : (F, 4) int array_like
+        Atlas rectangle of each frame.
+    boxes : (F, 4) int array_like
+        Rectangle of each frame inside its untrimmed source (``spriteSourceSize``).
+    source_size : (int, int)
+        Untrimmed frame size.
+    durations : (F,) int array_like
+        Milliseconds per frame.
+    image, atlas_size, path_id, trimmed, anchor, app, version
+        Meta data; ``trimmed`` is per frame (length F) or one bool.
+    """
+    trimmed = [bool(trimmed)] * len(names) if np.ndim(trimmed) == 0 else [bool(t) for t in trimmed]
+    frames = {}
+    for name, fr, box, dur, trm in zip(names, frames_xywh, boxes, durations, trimmed):
+        entry = {"frame": _rect(*fr), "rotated": False, "trimmed": trm, "spriteSourceSize": _rect(*box),
+                 "sourceSize": {"w": int(source_size[0]), "h": int(source_size[1])}, "duration": int(dur)}
+        if anchor is not None:
+            entry["anchor"] = {"x": float(anchor[0]), "y": float(anchor[1])}
+        frames[name] = entry
+    return {
+        "frames": frames,
+        "animations": {path_id: list(names)},
+        "meta": {
+            "app": app, "version": version, "image": image, "format": "RGBA8888",
+            "size": {"w": int(atlas_size[0]), "h": int(atlas_size[1])}, "scale": "1",
+            "frameTags": [{"name": path_id, "from": 0, "to": len(names) - 1, "direction": "forward"}],
+        },
+    }
+
+
+def _frame_names(template, path_id, count):
+    try:
+        names = [template.format(path=path_id, index=i) for i in range(count)]
+    except (KeyError, IndexError, ValueError) as exc:
+        raise ExportError(f"bad name_template {template!r}: {exc}") from None
+    if len(set(names)) != len(names):
+        raise ExportError(f"name_template {template!r} gives duplicate frame names; include {{index}}")
+    return names
+
+
+class SpritesheetExporter:
+    """PNG atlas + TexturePacker JSON Hash (PixiJS, Phaser, Aseprite-style durations and tags)."""
+
+    id = "spritesheet"
+    name = "Spritesheet (PNG atlas + TexturePacker JSON Hash)"
+    extensions = (".png",)
+    media_type = "image/png"
+    Options = SpritesheetOptions
+
+    def write(self, clip, out_path, options=None, *, progress=None) -> dict:
+        """Render ``clip`` into an atlas beside its JSON; see the module docstring."""
+        opts = options or SpritesheetOptions()
+        if opts.padding < 0 or opts.max_width < 1:
+            raise ExportError(f"padding must be >= 0 and max_width >= 1 (got {opts.padding}, {opts.max_width})")
+        output_suffix(out_path, (".png", ".json"), "spritesheet")
+        png_path, json_path = Path(out_path).with_suffix(".png"), Path(out_path).with_suffix(".json")
+        names = _frame_names(opts.name_template, clip.path_id, len(clip.frames))
+        images = render_clip(clip, opts, progress)
+        h, w = images[0].shape[:2]
+        boxes = np.array([trim_box(im) if opts.trim else (0, 0, w, h) for im in images], dtype=np.int64)
+        positions, (aw, ah) = shelf_pack(boxes[:, 2:], opts.padding, opts.max_width)
+        atlas = np.zeros((ah, aw, 4), dtype=np.uint8)
+        for im, (bx, by, bw, bh), (px, py) in zip(images, boxes, positions):
+            atlas[py:py + bh, px:px + bw] = im[by:by + bh, bx:bx + bw]
+        trimmed = [bool(opts.trim and (bw, bh) != (w, h)) for _, _, bw, bh in boxes]
+        doc = sheet_document(names, np.c_[positions, boxes[:, 2:]], boxes, (w, h), clip.frame_durations(1000),
+                             image=png_path.name, atlas_size=(aw, ah), path_id=clip.path_id, trimmed=trimmed,
+                             anchor=opts.anchor)
+        png_bytes = encode_png(atlas)
+        text = json.dumps(doc, indent=1) + "\n"
+        # both files are complete in temporary files before either replaces its target
+        with atomic_write(png_path, "wb") as fpng, atomic_write(json_path, "w") as fjson:
+            fpng.write(png_bytes)
+            fjson.write(text)
+        return {"format": self.id, "files": [file_entry(png_path), file_entry(json_path)],
+                "frames": len(images), "frame_size": [w, h], "atlas_size": [aw, ah]}
