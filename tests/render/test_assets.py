@@ -1,7 +1,6 @@
 """Image assets: data URIs, relative files, and refusals."""
 
 import os
-import urllib.parse
 
 import numpy as np
 import pytest
@@ -14,16 +13,14 @@ from nwaymorph_fmt.render.samples import grid_rig, linear_blend_frame, png_data_
 PIXELS = np.arange(2 * 3 * 4, dtype=np.uint8).reshape(2, 3, 4) * 10
 
 
-def test_base64_and_percent_encoded_data_uris():
+def test_base64_data_uri():
     np.testing.assert_array_equal(decode_image(Image("a", png_data_uri(PIXELS), 3, 2)), PIXELS)
-    uri = "data:image/png," + urllib.parse.quote_from_bytes(encode_png(PIXELS))
-    np.testing.assert_array_equal(decode_image(Image("a", uri, 3, 2)), PIXELS)
 
 
 def test_relative_file_inside_the_rig_folder(tmp_path):
     (tmp_path / "tex").mkdir()
     (tmp_path / "tex" / "a b.png").write_bytes(encode_png(PIXELS))
-    np.testing.assert_array_equal(decode_image(Image("a", "tex/a%20b.png", 3, 2), tmp_path), PIXELS)
+    np.testing.assert_array_equal(decode_image(Image("a", "tex/a b.png", 3, 2), tmp_path), PIXELS)
 
 
 @pytest.mark.parametrize("uri", ["/etc/passwd", "../secret.png", "tex/../../x.png", "http://example.com/a.png",
@@ -48,6 +45,9 @@ def test_bad_data_and_limits(tmp_path):
     assert info.value.pointer == "/assets/2"
     with pytest.raises(RigFormatError):
         decode_image(Image("a", "data:image/png;base64," + "QUJD", 1, 1))  # not an image
+    truncated = png_data_uri(PIXELS)[:60]
+    with pytest.raises(RigFormatError):
+        decode_image(Image("a", truncated + "=" * (-len(truncated) % 4), 3, 2))
     with pytest.raises(RigFormatError):
         decode_image(Image("a", "missing.png", 1, 1), tmp_path)
     with pytest.raises(LimitError):

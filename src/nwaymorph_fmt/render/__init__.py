@@ -1,7 +1,7 @@
 """Rendering frames to pixels with skia: vector parts and blended textured meshes."""
 
-from .assets import decode_image, image_bytes
+from .assets import decode_image
 from .raster import Renderer, Viewport, encode_png, fit_viewport, render_frame, save_png, to_straight_rgba8
 
-__all__ = ["decode_image", "image_bytes", "Renderer", "Viewport", "encode_png", "fit_viewport", "render_frame",
+__all__ = ["decode_image", "Renderer", "Viewport", "encode_png", "fit_viewport", "render_frame",
            "save_png", "to_straight_rgba8"]

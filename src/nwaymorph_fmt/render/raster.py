@@ -128,7 +128,7 @@ class Renderer:
     background : (r, g, b, a) floats in [0, 1], optional
         Default transparent.
     base_dir : str or os.PathLike, optional
-        Folder for relative image files.
+        Folder for relative image files; default ``rig.base_dir`` (set by ``nwm.load``).
 
     Raises
     ------
@@ -148,7 +148,7 @@ class Renderer:
             raise ExportError(f"background must be 4 numbers in [0, 1], not {background!r}")
         self.background = None if background is None else tuple(float(c) for c in background)
         self._images: dict[str, tuple[skia.Image, float, float]] = {}
-        self._base_dir = base_dir
+        self._base_dir = base_dir if base_dir is not None else getattr(rig, "base_dir", None)
         self._plans = [self._plan(part) for part in rig.parts_in_draw_order()]
         w, h = self.viewport.width * self.supersample, self.viewport.height * self.supersample
         if w * h > MAX_OUTPUT_PIXELS:
@@ -166,7 +166,7 @@ class Renderer:
                 asset_index, asset = next((i, a) for i, a in enumerate(self.rig.assets) if a.id == image_id)
             except StopIteration:
                 raise ExportError(f"texture refers to unknown image {image_id!r}", pointer=where) from None
-            rgba = decode_image(asset, self._base_dir, pointer=f"/assets/{asset_index}")
+            rgba = decode_image(asset, self._base_dir, pointer=f"/images/{asset_index}")
             # premultiply so bilinear filtering does not bleed colour from transparent texels
             a = rgba[..., 3:4].astype(np.uint16)
             premul = np.concatenate([(rgba[..., :3] * a + 127) // 255, a], axis=-1).astype(np.uint8)
