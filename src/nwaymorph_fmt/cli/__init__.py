@@ -19,6 +19,8 @@ __all__ = ["main", "COMMANDS"]
 # subcommand name -> module in this package
 COMMANDS = {
     "validate": "validate",
+    "export": "export",
+    "plugins": "plugins",
 }
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
