@@ -22,6 +22,8 @@ from .model import (
     Rig, Shape, Style, Texture, rig_from_meshes,
 )
 from .solve.interpolator import Interpolator
+from .formats.export import export
+from .anim import Clip, bake
 
 __all__ = [
     "__version__", "load", "loads", "save", "dumps", "validate",
@@ -29,4 +31,5 @@ __all__ = [
     "PoseSource", "PoseSpace", "Rig", "Shape", "Style", "Texture", "rig_from_meshes",
     *_error_names,
     "Interpolator",
+    "export", "Clip", "bake",
 ]

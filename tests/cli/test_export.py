@@ -74,7 +74,7 @@ def test_export_is_deterministic_and_quiet_off_a_terminal(rig_file, tmp_path, ca
     assert _export(rig_file, tmp_path / "a.png", "--fps", "4") == 0
     assert ((tmp_path / "a.png").read_bytes(), (tmp_path / "a.json").read_bytes()) == first
     out = capsys.readouterr()
-    assert out.err == "" and "4 frames at 4 fps" in out.out
+    assert out.err == "" and "spritesheet: 4 frames" in out.out
 
 
 def test_summary_json_and_exporter_options(rig_file, tmp_path, capsys):
@@ -151,3 +151,11 @@ def test_plugins_lists_exporters_and_load_failures(monkeypatch, capsys):
     assert "ModuleNotFoundError" in listed["broken"]["error"] and listed["gif"]["error"] is None
     assert main(["plugins"]) == 1
     assert "install nwaymorph_missing_pkg_xyz" in capsys.readouterr().out
+
+
+def test_library_export_matches_the_cli(rig_file, tmp_path):
+    rig = nwm.load(rig_file)
+    summary = nwm.export(rig, "sweep", tmp_path / "lib.apng", size=(48, 40), tolerance=1.0)
+    assert summary["format"] == "apng" and summary["ignored"] == ["tolerance"]
+    assert _export(rig_file, tmp_path / "cli.apng") == 0
+    assert (tmp_path / "lib.apng").read_bytes() == (tmp_path / "cli.apng").read_bytes()

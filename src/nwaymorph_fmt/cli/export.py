@@ -13,15 +13,10 @@ Example:
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import json
-import os
 import sys
-from pathlib import Path
 
-from ..errors import ExportError
-
-__all__ = ["add_args", "run", "parse_size", "parse_color", "parse_option", "choose_exporter"]
+__all__ = ["add_args", "run", "parse_size", "parse_color", "parse_option"]
 
 FORMATS = ("lottie", "svg", "spritesheet", "gif", "apng", "png-sequence")
 
@@ -106,22 +101,6 @@ def add_args(parser):
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
-def choose_exporter(out, fmt=None):
-    """The exporter for ``--format fmt`` or, without it, inferred from the output name ``out``.
-
-    Raises
-    ------
-    UnknownFormatError, PluginError
-    """
-    from ..formats import registry
-
-    if fmt:
-        return registry.get("exporters", fmt)
-    if str(out).endswith(("/", os.sep)) or Path(out).is_dir():
-        return registry.get("exporters", "png-sequence")
-    return registry.for_filename("exporters", out)
-
-
 class _ProgressBar:
     """A one-line progress bar on a terminal stream."""
 
@@ -142,33 +121,19 @@ class _ProgressBar:
 
 def run(args) -> int:
     from .. import io as rig_io
-    from ..anim import bake
-    from ..formats.exporter import accepts_progress, make_options
+    from ..formats.export import choose_exporter, export
 
-    exporter = choose_exporter(args.output, args.format)
+    exporter = choose_exporter(args.output, args.format)  # before loading: a bad name fails fast
     rig = rig_io.load(args.rig)
-    explicit = {"size": args.size, "scale": args.scale, "supersample": args.supersample,
-                "background": args.background, "tolerance": args.tolerance}
-    given = {k: v for k, v in explicit.items() if v is not None}
-    extra = dict(args.option)
-    fields = {f.name for f in dataclasses.fields(exporter.Options)}
-    unknown = sorted(set(extra) - fields)
-    if unknown:
-        raise ExportError(f"{exporter.id} has no option {', '.join(unknown)} (options: {', '.join(sorted(fields))})")
-    values = {**given, **extra}
-    if "base_dir" in fields and rig.base_dir is not None:
-        values.setdefault("base_dir", rig.base_dir)
-    try:
-        options, ignored = make_options(exporter, values)
-    except TypeError as exc:
-        raise ExportError(f"bad option for {exporter.id}: {exc}") from None
-    for name in ignored:
+    generic = {"size": args.size, "scale": args.scale, "supersample": args.supersample,
+               "background": args.background, "tolerance": args.tolerance}
+    progress = None
+    if not args.quiet and sys.stderr.isatty():
+        progress = _ProgressBar(sys.stderr, exporter.id)
+    summary = export(rig, args.path, args.output, format=exporter.id, fps=args.fps, options=dict(args.option),
+                     progress=progress, **{k: v for k, v in generic.items() if v is not None})
+    for name in summary.get("ignored", []):
         print(f"nwaymorph export: note: --{name} does not apply to {exporter.id}", file=sys.stderr)
-    clip = bake(rig, args.path, fps=args.fps)
-    kwargs = {}
-    if accepts_progress(exporter) and not args.quiet and sys.stderr.isatty():
-        kwargs["progress"] = _ProgressBar(sys.stderr, f"{exporter.id}")
-    summary = exporter.write(clip, args.output, options, **kwargs)
     if args.json:
         json.dump(summary, sys.stdout, indent=2)
         sys.stdout.write("\n")
@@ -176,5 +141,5 @@ def run(args) -> int:
         files = summary.get("files", [])
         listed = ", ".join(f"{f['path']} ({f['bytes']} bytes)" for f in files[:3])
         more = f" and {len(files) - 3} more files" if len(files) > 3 else ""
-        print(f"{exporter.id}: {len(clip.frames)} frames at {clip.fps:g} fps -> {listed}{more}")
+        print(f"{exporter.id}: {summary.get('frames', '?')} frames -> {listed}{more}")
     return 0

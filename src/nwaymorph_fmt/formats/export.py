@@ -1,0 +1,115 @@
+"""One call from a rig to exported files: choose the exporter, bake the path, write.
+
+>>> import nwaymorph_fmt as nwm                                      # doctest: +SKIP
+>>> rig = nwm.load("walk.json")                                      # doctest: +SKIP
+>>> nwm.export(rig, "cycle", "walk.png", size=(256, 256))           # doctest: +SKIP
+{'format': 'spritesheet', 'files': [...], 'frames': 24, ...}
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+from pathlib import Path
+
+from ..errors import ExportError
+from . import registry
+from .exporter import accepts_progress, make_options
+
+__all__ = ["export", "choose_exporter", "exporter_options"]
+
+
+def choose_exporter(out_path, format=None):
+    """The exporter for ``format`` or, without it, inferred from the output name.
+
+    The rule: a name ending in ``/`` (or an existing folder) is a PNG sequence; otherwise the
+    exporter whose extension matches (``.json`` Lottie, ``.svg`` animated SVG, ``.png``
+    spritesheet, ``.gif``, ``.apng``).
+
+    Raises
+    ------
+    UnknownFormatError
+        No exporter matches, or several do (pass ``format``).
+    PluginError
+        The exporter is installed but failed to load.
+    """
+    if format:
+        return registry.get("exporters", format)
+    if str(out_path).endswith(("/", os.sep)) or Path(out_path).is_dir():
+        return registry.get("exporters", "png-sequence")
+    return registry.for_filename("exporters", out_path)
+
+
+def exporter_options(exporter, generic=None, specific=None, *, base_dir=None):
+    """Build ``exporter.Options`` from generic and exporter-specific values.
+
+    Parameters
+    ----------
+    exporter : Exporter
+    generic : dict, optional
+        Options any exporter may take (``size``, ``scale``, ``tolerance``, ...); the ones the
+        exporter does not declare are returned as ``ignored``.
+    specific : dict, optional
+        Options meant for this exporter; an undeclared name is an error.
+    base_dir : str, optional
+        The rig's folder, given to exporters that resolve image files.
+
+    Returns
+    -------
+    options, ignored : exporter.Options, list of str
+
+    Raises
+    ------
+    ExportError
+        For an option the exporter does not have or a value its Options refuses.
+    """
+    fields = {f.name for f in dataclasses.fields(exporter.Options)}
+    specific = dict(specific or {})
+    unknown = sorted(set(specific) - fields)
+    if unknown:
+        raise ExportError(f"{exporter.id} has no option {', '.join(unknown)} (options: {', '.join(sorted(fields))})")
+    values = {**(generic or {}), **specific}
+    if base_dir is not None and "base_dir" in fields:
+        values.setdefault("base_dir", str(base_dir))
+    try:
+        return make_options(exporter, values)
+    except (TypeError, ValueError) as exc:
+        raise ExportError(f"bad option for {exporter.id}: {exc}") from None
+
+
+def export(rig, path_id, out_path, *, format=None, fps=None, options=None, progress=None, interpolator=None, **generic):
+    """Export the path ``path_id`` of ``rig`` to ``out_path``.
+
+    Parameters
+    ----------
+    rig : Rig
+    path_id : str
+    out_path : str or os.PathLike
+    format : str, optional
+        Exporter id; default inferred from ``out_path`` (see :func:`choose_exporter`).
+    fps : float, optional
+        Default the path's.
+    options : dict, optional
+        Exporter-specific options (unknown names raise).
+    progress : callable(done, total), optional
+        Passed to exporters that report progress.
+    interpolator : Interpolator, optional
+        Reuse a prepared solver.
+    **generic
+        Generic options (``size``, ``scale``, ``supersample``, ``background``, ``tolerance``);
+        those the exporter does not take are ignored.
+
+    Returns
+    -------
+    dict
+        The exporter's summary, plus ``"ignored"``: generic options it did not use.
+    """
+    from ..anim import bake
+
+    exporter = choose_exporter(out_path, format)
+    opts, ignored = exporter_options(exporter, generic, options, base_dir=getattr(rig, "base_dir", None))
+    clip = bake(rig, path_id, fps=fps, interpolator=interpolator)
+    kwargs = {"progress": progress} if progress is not None and accepts_progress(exporter) else {}
+    summary = dict(exporter.write(clip, out_path, opts, **kwargs))
+    summary["ignored"] = ignored
+    return summary
