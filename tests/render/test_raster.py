@@ -134,3 +134,35 @@ def test_png_round_trip_is_deterministic(tmp_path):
     save_png(tmp_path / "a.png", img)
     back = np.asarray(PILImage.open(io.BytesIO((tmp_path / "a.png").read_bytes())))
     np.testing.assert_array_equal(back, img)
+
+
+def test_textured_edges_are_antialiased_like_vector_edges():
+    tex = np.zeros((10, 10, 4), np.uint8)
+    tex[...] = (20, 200, 90, 255)
+    v, t = grid_mesh(2, 2, 10, 10, (10.5, 10))
+    rig = rig_from_meshes(t, {"a": v, "b": v}, {"a": (0, 0), "b": (1, 0)})
+    rig.canvas.width = rig.canvas.height = 32
+    rig.assets.append(Image(id="t", uri=png_data_uri(tex), width=10, height=10))
+    for shape in rig.parts[0].shapes.values():
+        shape.texture = Texture("t", v - (10.5, 10))
+    img = _one(rig)
+    edges = img[10:20, [10, 20], 3].astype(int)
+    assert np.abs(edges - 128).max() <= 1
+    assert np.all(img[10:20, 11:20, 3] == 255) and np.all(img[10:20, 10:21, :3] == (20, 200, 90))
+    assert np.all(img[:, :10, 3] == 0) and np.all(img[:, 21:, 3] == 0) and np.all(img[20:, :, 3] == 0)
+
+
+def test_skirt_continues_the_boundary_triangles_affinely():
+    from nwaymorph_fmt.render.raster import boundary_edges, skirt
+
+    v, t = grid_mesh(2, 1, 4, 2)
+    rig = rig_from_meshes(t, {"a": v}, {"a": (0, 0)})
+    edges = boundary_edges(t, rig.parts[0].boundary)
+    assert len(edges) == 6
+    pts, tris, bary = skirt(v, edges, 0.5)
+    corners = v[np.repeat(edges, 2, axis=0)]
+    np.testing.assert_allclose(np.einsum("pk,pkd->pd", bary, corners), pts, atol=1e-12)
+    # every new point is 0.5 outside the 4 x 2 rectangle
+    outside = np.maximum.reduce([-pts[:, 0], pts[:, 0] - 4, -pts[:, 1], pts[:, 1] - 2])
+    np.testing.assert_allclose(outside, 0.5)
+    assert tris.max() == len(v) + len(pts) - 1

@@ -10,8 +10,9 @@ Every part is drawn in the rig's draw order onto a premultiplied 32-bit float su
   a texture, each pass sampling that pose's image at its own rest ``uv`` and scaled by its
   texture weight, added (``kPlus``) into one layer. All passes rasterise the same triangles,
   so they cover exactly the same pixels: the weighted sum is seamless and an interior pixel of
-  opaque textures sums to alpha 1 (the float surface keeps the weights exact). The mesh is not
-  anti-aliased at its outline; use ``supersample`` for smooth edges.
+  opaque textures sums to alpha 1 (the float surface keeps the weights exact). The outline is
+  anti-aliased by clipping with the (anti-aliased) boundary path a mesh extended by a skirt
+  1.5 device pixels wide that continues each boundary triangle's texture mapping outwards.
 
 The float result is box-filtered when supersampled, then un-premultiplied and rounded to
 straight-alpha 8-bit RGBA, the form PNG stores.
@@ -32,6 +33,7 @@ from ..model.rig import boundary_loops
 from .assets import decode_image
 
 __all__ = ["Viewport", "fit_viewport", "Renderer", "render_frame", "encode_png", "save_png", "to_straight_rgba8",
+           "boundary_edges", "skirt",
            "MAX_OUTPUT_PIXELS"]
 
 MAX_OUTPUT_PIXELS = 16384 * 16384
@@ -104,6 +106,7 @@ def _color4f(rgba, alpha=1.0):
 class _Texture:
     pose: int
     shader: skia.Shader
+    uv: np.ndarray  # (V, 2) texture pixel coordinates of the mesh vertices
     texs: list  # skia.Point per (indexed or expanded) vertex
 
 
@@ -113,6 +116,7 @@ class _PartPlan:
     loops: list
     triangles: np.ndarray
     textures: list  # of _Texture; empty for a vector part
+    edges: np.ndarray  # (E, 3) boundary edges a -> b and the third vertex c of their triangle
 
 
 class Renderer:
@@ -195,8 +199,10 @@ class Renderer:
             if expand:
                 uv = uv[part.triangles.reshape(-1)]
             shader = img.makeShader(skia.TileMode.kClamp, skia.TileMode.kClamp, sampling)
-            textures.append(_Texture(i, shader, _points(uv)))
-        return _PartPlan(part.id, [np.asarray(l) for l in loops], part.triangles, textures)
+            textures.append(_Texture(i, shader, shape.texture.uv * (sx, sy), _points(uv)))
+        loops = [np.asarray(l) for l in loops]
+        edges = boundary_edges(part.triangles, loops) if textures else np.zeros((0, 3), np.int64)
+        return _PartPlan(part.id, loops, part.triangles, textures, edges)
 
     # -- drawing -----------------------------------------------------------------------------
 
@@ -216,22 +222,31 @@ class Renderer:
         paint.setColor4f(_color4f(style.stroke))
         canvas.drawPath(path, paint)
 
-    def _draw_textures(self, canvas, plan, vertices, weights):
+    def _draw_textures(self, canvas, plan, vertices, weights, outline):
         w = np.array([max(float(weights[t.pose]), 0.0) if t.pose < len(weights) else 0.0 for t in plan.textures])
         if w.sum() <= 0.0:
             return
         w = w / w.sum()  # poses without a texture do not dim the others
-        if len(vertices) > _MAX_INDEXED_VERTICES:
-            positions, indices = _points(vertices[plan.triangles.reshape(-1)]), None
-        else:
-            positions, indices = _points(vertices), plan.triangles.reshape(-1).tolist()
+        # a skirt one and a half device pixels wide continues every boundary triangle's texture
+        # mapping outwards; the anti-aliased outline clip then cuts the mesh exactly at its edge
+        width = 1.5 / (self.viewport.scale * self.supersample)
+        skirt_xy, skirt_tris, bary = skirt(vertices, plan.edges, width)
+        expand = len(vertices) + len(skirt_xy) > _MAX_INDEXED_VERTICES
+        all_xy = np.concatenate([vertices, skirt_xy])
+        tris = np.concatenate([plan.triangles, skirt_tris]).reshape(-1)
+        positions, indices = (_points(all_xy[tris]), None) if expand else (_points(all_xy), tris.tolist())
+        canvas.save()
+        canvas.clipPath(outline, skia.ClipOp.kIntersect, True)
         for tex, wi in zip(plan.textures, w):
             if wi <= 0.0:
                 continue
-            mesh = skia.Vertices(skia.Vertices.kTriangles_VertexMode, positions, tex.texs, None, indices)
+            uv = np.concatenate([tex.uv, _skirt_uv(tex.uv, plan.edges, bary)])
+            texs = _points(uv[tris]) if expand else _points(uv)
+            mesh = skia.Vertices(skia.Vertices.kTriangles_VertexMode, positions, texs, None, indices)
             paint = skia.Paint(Shader=tex.shader, BlendMode=skia.BlendMode.kPlus)
             paint.setAlphaf(float(wi))
             canvas.drawVertices(mesh, paint)
+        canvas.restore()
 
     def _draw_part(self, canvas, plan, part_frame):
         style = part_frame.style
@@ -245,7 +260,7 @@ class Renderer:
         canvas.saveLayer(None, layer)
         path = self._outline(plan, vertices)
         if plan.textures:
-            self._draw_textures(canvas, plan, vertices, np.asarray(part_frame.texture_weights, dtype=np.float64))
+            self._draw_textures(canvas, plan, vertices, np.asarray(part_frame.texture_weights, dtype=np.float64), path)
         elif style.fill is not None:
             paint = skia.Paint(AntiAlias=True)
             paint.setColor4f(_color4f(style.fill))
@@ -285,6 +300,86 @@ class Renderer:
         (H, W, 4) uint8 ndarray
         """
         return to_straight_rgba8(self.render_premultiplied(frame))
+
+
+def boundary_edges(triangles, loops) -> np.ndarray:
+    """Each boundary-loop edge with the third vertex of the triangle it belongs to.
+
+    Parameters
+    ----------
+    triangles : (T, 3) int ndarray
+    loops : list of (L,) int ndarray
+        Boundary loops following the triangles' edge direction.
+
+    Returns
+    -------
+    (E, 3) int64 ndarray
+        Rows ``(a, b, c)``: loop edge ``a -> b`` is an edge of triangle ``(a, b, c)`` (in some
+        rotation). Loop edges that belong to no triangle are left out.
+    """
+    t = np.asarray(triangles, dtype=np.int64).reshape(-1, 3)
+    third = {}
+    for a, b, c in np.concatenate([t, t[:, [1, 2, 0]], t[:, [2, 0, 1]]]).tolist():
+        third[(a, b)] = c
+    rows = []
+    for loop in loops:
+        loop = np.asarray(loop, dtype=np.int64)
+        for a, b in zip(loop.tolist(), np.roll(loop, -1).tolist()):
+            if (a, b) in third:
+                rows.append((a, b, third[(a, b)]))
+    return np.array(rows, dtype=np.int64).reshape(-1, 3)
+
+
+def skirt(vertices, edges, width):
+    """A strip of quads extruded outwards from boundary edges.
+
+    Parameters
+    ----------
+    vertices : (V, 2) float ndarray
+    edges : (E, 3) int ndarray
+        From :func:`boundary_edges`.
+    width : float
+        Extrusion distance in the units of ``vertices``.
+
+    Returns
+    -------
+    points : (2E, 2) float ndarray
+        ``a + width * n`` and ``b + width * n`` per edge, ``n`` the unit normal pointing away
+        from the triangle's third vertex.
+    triangles : (2E, 3) int64 ndarray
+        Indices into ``vertices`` followed by ``points``.
+    bary : (2E, 3) float ndarray
+        Barycentric coordinates of each new point in its edge's triangle ``(a, b, c)``, so a
+        per-vertex attribute (texture coordinates) is continued affinely; a degenerate
+        triangle falls back to the edge's own end point.
+    """
+    v = np.asarray(vertices, dtype=np.float64)
+    e = np.asarray(edges, dtype=np.int64).reshape(-1, 3)
+    a, b, c = v[e[:, 0]], v[e[:, 1]], v[e[:, 2]]
+    d = b - a
+    n = np.stack([d[:, 1], -d[:, 0]], axis=1)
+    n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
+    n *= np.where(np.einsum("ij,ij->i", n, c - a) > 0.0, -1.0, 1.0)[:, None]
+    pts = np.stack([a + width * n, b + width * n], axis=1)  # (E, 2, 2)
+    m = np.stack([b - a, c - a], axis=2)  # columns: (E, 2, 2)
+    det = m[:, 0, 0] * m[:, 1, 1] - m[:, 0, 1] * m[:, 1, 0]
+    ok = np.abs(det) > 1e-12 * np.maximum(np.einsum("ij,ij->i", d, d), 1e-300)
+    rel = pts - a[:, None, :]
+    inv = np.zeros_like(m)
+    inv[ok] = np.linalg.inv(m[ok])
+    lam = np.einsum("eij,ekj->eki", inv, rel)  # (E, 2, 2): (lambda_b, lambda_c) per new point
+    bary = np.concatenate([1.0 - lam.sum(axis=2, keepdims=True), lam], axis=2)
+    bary[~ok] = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
+    base = len(v) + 2 * np.arange(len(e))
+    tris = np.concatenate([np.stack([e[:, 0], e[:, 1], base + 1], 1), np.stack([e[:, 0], base + 1, base], 1)])
+    return pts.reshape(-1, 2), tris.astype(np.int64), bary.reshape(-1, 3)
+
+
+def _skirt_uv(uv, edges, bary):
+    if len(edges) == 0:
+        return np.zeros((0, 2))
+    corners = uv[np.repeat(edges, 2, axis=0)]  # (2E, 3, 2): a, b, c of each new point's edge
+    return np.einsum("pk,pkd->pd", bary, corners)
 
 
 def to_straight_rgba8(premultiplied) -> np.ndarray:
