@@ -42,3 +42,18 @@ def test_unknown_path_is_an_export_error():
     with pytest.raises(ExportError) as info:
         bake(rig, "nope", interpolator=_CountingInterpolator(rig))
     assert "sweep" in str(info.value)
+
+
+def test_bake_with_the_real_solver_matches_single_frames():
+    import nwaymorph_fmt as nwm
+
+    rig = grid_rig(cells=4, size=16.0, fps=6, duration=0.5)
+    clip = bake(rig, "sweep")
+    interp = nwm.Interpolator(rig)
+    assert len(clip.frames) == 4
+    for point, frame in zip(clip.points, clip.frames):
+        single = interp.frame(point)
+        np.testing.assert_allclose(frame.parts["body"].vertices, single.parts["body"].vertices, atol=1e-9)
+        np.testing.assert_allclose(frame.weights, single.weights, atol=1e-12)
+    # the start pose is reproduced
+    np.testing.assert_allclose(clip.frames[0].parts["body"].vertices, rig.parts[0].shapes["rest"].vertices, atol=1e-6)

@@ -159,3 +159,14 @@ def test_library_export_matches_the_cli(rig_file, tmp_path):
     assert summary["format"] == "apng" and summary["ignored"] == ["tolerance"]
     assert _export(rig_file, tmp_path / "cli.apng") == 0
     assert (tmp_path / "lib.apng").read_bytes() == (tmp_path / "cli.apng").read_bytes()
+
+
+def test_progress_bar_only_on_a_terminal(rig_file, tmp_path, monkeypatch, capsys):
+    import sys
+
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: True, raising=False)
+    assert _export(rig_file, tmp_path / "p.gif") == 0
+    err = capsys.readouterr().err
+    assert "\r" in err and "8/8" in err and err.endswith("\n")
+    assert _export(rig_file, tmp_path / "q.gif", "--quiet") == 0
+    assert capsys.readouterr().err == ""
