@@ -19,6 +19,9 @@ __all__ = ["main", "COMMANDS"]
 # subcommand name -> module in this package
 COMMANDS = {
     "validate": "validate",
+    "pose": "pose",
+    "weights": "weights",
+    "deform": "deform",
 }
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2

@@ -1,0 +1,161 @@
+"""Make a new pose by ARAP deformation of a base pose (Igarashi 2005) and add it to the rig.
+
+HANDLES.json moves some vertices of the base pose; every other vertex follows as rigidly as
+possible. The handles are stored in the part's correspondence record, so the pose can be
+rebuilt. Example:
+
+    nwaymorph deform arm.json --base rest --handles wave.json --as wave --at 1,0 -o arm.json
+
+Handles file (vertex indices of the part's mesh, target positions in canvas units):
+
+    {"handles": [{"vertex": 0, "position": [10, 20]},
+                 {"vertex": 41, "position": [120.5, 64]}]}
+
+For a rig with several parts, name them (parts not listed keep the base pose's shape):
+
+    {"parts": {"arm": [{"vertex": 3, "position": [50, 8]}, ...], "hand": [...]}}
+
+Each deformed part needs at least two handles.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import sys
+
+import numpy as np
+
+from .pose import _point_arg
+
+__all__ = ["add_args", "run", "read_handles"]
+
+
+def add_args(parser):
+    parser.add_argument("rig", metavar="RIG", help="rig file (.json, or .svg with an embedded rig)")
+    parser.add_argument("--base", required=True, metavar="POSE", help="id of the pose to deform")
+    parser.add_argument("--handles", required=True, metavar="HANDLES.json", help="handle targets (format above)")
+    parser.add_argument("--as", dest="new_pose", required=True, metavar="NEWPOSE", help="id of the new pose")
+    parser.add_argument("--at", required=True, type=_point_arg, metavar="U,V", help="pose-space point of the new pose")
+    parser.add_argument("--name", help="display name of the new pose (default: its id)")
+    parser.add_argument("-o", "--output", required=True, metavar="OUT", help="rig file to write (may be RIG itself)")
+
+
+def _handle_list(items, source, pointer):
+    from ..errors import MappingError
+
+    if not isinstance(items, list) or not items:
+        raise MappingError("expected a non-empty list of {\"vertex\": i, \"position\": [x, y]}",
+                           source=source, pointer=pointer)
+    out = {}
+    for k, h in enumerate(items):
+        where = f"{pointer}/{k}"
+        if not isinstance(h, dict) or set(h) - {"vertex", "position"} or not {"vertex", "position"} <= set(h):
+            raise MappingError("a handle is {\"vertex\": i, \"position\": [x, y]}", source=source, pointer=where)
+        v, p = h["vertex"], h["position"]
+        if not isinstance(v, int) or isinstance(v, bool) or v < 0:
+            raise MappingError(f"vertex must be a non-negative integer, got {v!r}", source=source,
+                               pointer=f"{where}/vertex")
+        if (not isinstance(p, list) or len(p) != 2
+                or not all(isinstance(x, (int, float)) and not isinstance(x, bool) and np.isfinite(x) for x in p)):
+            raise MappingError(f"position must be [x, y] with two finite numbers, got {p!r}", source=source,
+                               pointer=f"{where}/position")
+        if v in out:
+            raise MappingError(f"vertex {v} is given twice", source=source, pointer=f"{where}/vertex")
+        out[v] = (float(p[0]), float(p[1]))
+    return out
+
+
+def read_handles(path, part_ids) -> dict[str, dict[int, tuple[float, float]]]:
+    """Parse a handles file into ``{part_id: {vertex: (x, y)}}``.
+
+    Raises
+    ------
+    ParseError
+        Not JSON (with line and column).
+    MappingError
+        Wrong structure or unknown part, located by JSON pointer.
+    """
+    from ..errors import MappingError, ParseError
+
+    try:
+        with open(path, "rb") as fh:
+            data = json.loads(fh.read(16 * 1024 * 1024).decode("utf-8"))
+    except OSError as err:
+        raise MappingError(f"cannot read handles file: {err.strerror}", source=str(path)) from None
+    except UnicodeDecodeError:
+        raise ParseError("handles file is not UTF-8 text", source=str(path)) from None
+    except json.JSONDecodeError as err:
+        raise ParseError(err.msg, source=str(path), line=err.lineno, column=err.colno) from None
+    if not isinstance(data, dict) or len(set(data) & {"handles", "parts"}) != 1 or set(data) - {"handles", "parts"}:
+        raise MappingError('expected an object with exactly one of "handles" or "parts"', source=str(path), pointer="")
+    if "handles" in data:
+        if len(part_ids) != 1:
+            raise MappingError(f"the rig has {len(part_ids)} parts: name them with \"parts\"",
+                               source=str(path), pointer="/handles")
+        return {part_ids[0]: _handle_list(data["handles"], str(path), "/handles")}
+    parts = data["parts"]
+    if not isinstance(parts, dict) or not parts:
+        raise MappingError('"parts" must map part ids to handle lists', source=str(path), pointer="/parts")
+    out = {}
+    for pid, items in parts.items():
+        if pid not in part_ids:
+            raise MappingError(f"the rig has no part {pid!r}", source=str(path), pointer=f"/parts/{pid}")
+        out[pid] = _handle_list(items, str(path), f"/parts/{pid}")
+    return out
+
+
+def run(args) -> int:
+    from .. import load, save
+    from ..errors import MappingError, NwaymorphError
+    from ..mapping.arap import ArapDeformer
+    from ..model import Deformation, Pose, Shape
+    from ..solve.weights import _sanitize_positions
+
+    rig = load(args.rig)
+    if args.base not in rig.pose_ids:
+        raise MappingError(f"the rig has no pose {args.base!r} (poses: {', '.join(rig.pose_ids)})", source=args.rig,
+                           pointer="/poses")
+    if args.new_pose in rig.pose_ids:
+        raise MappingError(f"the rig already has a pose {args.new_pose!r}", source=args.rig, pointer="/poses")
+    handles = read_handles(args.handles, [p.id for p in rig.parts])
+    try:
+        _sanitize_positions(np.concatenate([rig.positions, [args.at]]))
+    except NwaymorphError as err:
+        raise NwaymorphError(f"--at {args.at[0]:g},{args.at[1]:g}: {err.message}", source=args.rig,
+                             pointer=err.pointer) from None
+    for k, part in enumerate(rig.parts):
+        base = part.shapes[args.base]
+        shape = Shape(base.vertices.copy(), style=copy.deepcopy(base.style), texture=copy.deepcopy(base.texture),
+                      source=base.source)
+        if part.id in handles:
+            h = handles[part.id]
+            n = len(base.vertices)
+            bad = [v for v in h if v >= n]
+            if bad:
+                raise MappingError(f"part {part.id!r} has {n} vertices; handle vertex {bad[0]} does not exist",
+                                   source=args.handles)
+            try:
+                idx = sorted(h)
+                shape.vertices = ArapDeformer(base.vertices, part.triangles, idx)([h[i] for i in idx])
+            except NwaymorphError as err:
+                raise err.located(source=args.handles, pointer=f"/parts/{part.id}")
+            part.correspondence.deformations[args.new_pose] = Deformation(base=args.base, handles=dict(h))
+        part.shapes[args.new_pose] = shape
+    rig.poses.append(Pose(id=args.new_pose, name=args.name or "", position=args.at))
+    # the new pose must be usable: check it interpolates (inverted triangles, ...) before writing
+    from ..solve.interpolator import Interpolator
+
+    try:
+        Interpolator(rig)
+    except NwaymorphError as err:
+        raise NwaymorphError(f"the deformed pose cannot be interpolated: {err.message}", source=args.handles,
+                             pointer=err.pointer) from None
+    save(rig, args.output)
+    moved = ", ".join(f"{pid}: {len(h)} handles" for pid, h in handles.items())
+    print(f"wrote {args.output}: pose {args.new_pose!r} at {args.at[0]:g},{args.at[1]:g} from {args.base!r} ({moved})")
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit("use: nwaymorph deform ...")

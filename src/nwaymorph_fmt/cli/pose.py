@@ -1,0 +1,171 @@
+"""Draw the rig at one point of its pose space: a static SVG of the interpolated pose.
+
+Parts are drawn in draw order with their blended fill, stroke, stroke width and opacity
+(textures are not drawn in SVG). Example:
+
+    nwaymorph pose character.json --at 0.5,0.25 -o pose.svg
+
+Output formats go by the file extension: .svg here; .png once the renderer
+(nwaymorph_fmt.render) provides ``write_frame_png``.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from xml.sax.saxutils import quoteattr
+
+from ..errors import ExportError, NwaymorphError
+from ..io.atomic import write_text_atomic
+from ..model.rig import boundary_loops
+
+__all__ = ["add_args", "run", "parse_point", "add_interpolation_args", "frame_svg", "WRITERS"]
+
+
+def parse_point(text: str) -> tuple[float, float]:
+    """Parse ``"U,V"`` into two finite floats; raises ``ValueError`` (argparse reports it)."""
+    parts = text.split(",")
+    if len(parts) != 2:
+        raise ValueError(f"expected U,V (two numbers separated by a comma), got {text!r}")
+    u, v = (float(p) for p in parts)
+    if not (math.isfinite(u) and math.isfinite(v)):
+        raise ValueError(f"U and V must be finite numbers, got {text!r}")
+    return u, v
+
+
+def _point_arg(text):
+    import argparse
+
+    try:
+        return parse_point(text)
+    except ValueError as err:
+        raise argparse.ArgumentTypeError(str(err)) from None
+
+
+def add_interpolation_args(parser):
+    """The options that override the rig's solver settings (shared by commands that solve)."""
+    parser.add_argument("--mode", choices=("rigid", "linear"), default="rigid",
+                        help="rigid N-way interpolation (default) or plain linear vertex blending")
+    limit = parser.add_mutually_exclusive_group()
+    limit.add_argument("--shear-limiting", dest="shear_limiting", action="store_true", default=None,
+                       help="force shear limiting on (default: the rig's setting)")
+    limit.add_argument("--no-shear-limiting", dest="shear_limiting", action="store_false",
+                       help="force shear limiting off")
+    parser.add_argument("--method", choices=("biharmonic", "thin_plate_spline", "barycentric"),
+                        help="pose-space weight method (default: the rig's)")
+
+
+def add_args(parser):
+    parser.add_argument("rig", metavar="RIG", help="rig file (.json, or .svg with an embedded rig)")
+    parser.add_argument("--at", required=True, type=_point_arg, metavar="U,V", help="pose-space point")
+    parser.add_argument("-o", "--output", required=True, metavar="OUT", help="output file (.svg; .png with the renderer)")
+    add_interpolation_args(parser)
+
+
+def _color(c):
+    r, g, b, a = (min(1.0, max(0.0, float(x))) for x in c)
+    return f"#{round(r * 255):02x}{round(g * 255):02x}{round(b * 255):02x}", a
+
+
+def _style_attributes(style) -> dict:
+    attrs = {}
+    for kind, colour in (("fill", style.fill), ("stroke", style.stroke)):
+        if colour is None:
+            attrs[kind] = "none"
+            continue
+        attrs[kind], alpha = _color(colour)
+        if alpha < 1.0:
+            attrs[f"{kind}-opacity"] = f"{alpha:.4g}"
+    if style.stroke is not None:
+        attrs["stroke-width"] = f"{style.stroke_width:.4g}"
+        attrs["stroke-linejoin"] = "round"
+    if style.opacity < 1.0:
+        attrs["opacity"] = f"{style.opacity:.4g}"
+    return attrs
+
+
+def frame_svg(rig, frame) -> str:
+    """SVG text of one interpolated frame.
+
+    Parameters
+    ----------
+    rig : Rig
+        Supplies the canvas size, draw order and boundary loops.
+    frame : Frame
+
+    Returns
+    -------
+    str
+        A standalone SVG 1.1 document; one ``<path>`` per part (outer loop and holes,
+        even-odd fill), id ``part-<part id>``.
+    """
+    w, h = rig.canvas.width, rig.canvas.height
+    out = ['<?xml version="1.0" encoding="UTF-8"?>',
+           f'<svg xmlns="http://www.w3.org/2000/svg" version="1.1" width="{w:.6g}" height="{h:.6g}" '
+           f'viewBox="0 0 {w:.6g} {h:.6g}">',
+           f'  <!-- nwaymorph pose at u={frame.point[0]:.6g}, v={frame.point[1]:.6g} -->']
+    for part in rig.parts_in_draw_order():
+        pf = frame.parts[part.id]
+        loops = part.boundary or boundary_loops(part.triangles)
+        verts = pf.vertices
+        d = " ".join(
+            "M" + " L".join(f"{verts[i, 0]:.3f},{verts[i, 1]:.3f}" for i in loop.tolist()) + " Z"
+            for loop in loops)
+        attrs = {"id": f"part-{part.id}", "fill-rule": "evenodd", **_style_attributes(pf.style)}
+        attr_text = " ".join(f"{k}={quoteattr(v)}" for k, v in attrs.items())
+        out.append(f'  <path {attr_text} d="{d}"/>')
+    out.append("</svg>")
+    return "\n".join(out) + "\n"
+
+
+def _write_svg(rig, frame, path):
+    write_text_atomic(path, frame_svg(rig, frame))
+
+
+def _write_png(rig, frame, path):
+    # hook for the renderer: nwaymorph_fmt.render.write_frame_png(rig, frame, path)
+    try:
+        from ..render import write_frame_png
+    except ImportError:
+        raise ExportError("PNG output needs the renderer (nwaymorph_fmt.render.write_frame_png), "
+                          "which this installation does not have yet; write .svg instead",
+                          source=str(path)) from None
+    write_frame_png(rig, frame, path)
+
+
+# output writers by file extension: (rig, frame, path) -> None
+WRITERS = {".svg": _write_svg, ".png": _write_png}
+
+
+def _writer(path):
+    import os
+
+    ext = os.path.splitext(str(path))[1].lower()
+    if ext not in WRITERS:
+        from ..errors import UnknownFormatError
+
+        raise UnknownFormatError(f"cannot write {ext or 'files without an extension'}; "
+                                 f"use one of {', '.join(sorted(WRITERS))}", source=str(path))
+    return WRITERS[ext]
+
+
+def interpolator_from_args(rig, args):
+    """An Interpolator honouring the --mode/--shear-limiting/--method options."""
+    from ..solve.interpolator import Interpolator
+
+    return Interpolator(rig, mode=args.mode, shear_limiting=args.shear_limiting, method=args.method)
+
+
+def run(args) -> int:
+    from .. import load
+
+    writer = _writer(args.output)  # fail on a bad extension before any work
+    rig = load(args.rig)
+    try:
+        frame = interpolator_from_args(rig, args).frame(args.at)
+    except NwaymorphError as err:
+        raise err.located(source=args.rig)
+    writer(rig, frame, args.output)
+    w = ", ".join(f"{pid}={x:.3f}" for pid, x in zip(rig.pose_ids, frame.weights))
+    print(f"wrote {args.output} (pose at {args.at[0]:g},{args.at[1]:g}: {w})", file=sys.stdout)
+    return 0

@@ -1,0 +1,168 @@
+"""`nwaymorph pose`, `nwaymorph weights`, `nwaymorph deform`, run in-process."""
+
+import json
+import re
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pytest
+from PIL import Image
+
+import nwaymorph_fmt as nwm
+from nwaymorph_fmt.cli import main
+from nwaymorph_fmt.cli.weights import pose_colors
+from nwaymorph_fmt.model import Style
+from nwaymorph_fmt.solve.operators import signed_areas
+from solve.meshes import curl, rotate, strip
+
+SVG = "{http://www.w3.org/2000/svg}"
+COLOURS = {"rest": (0.9, 0.2, 0.2, 1.0), "curl": (0.2, 0.3, 0.9, 1.0), "tilt": (0.1, 0.7, 0.2, 0.5)}
+
+
+@pytest.fixture
+def rig_file(tmp_path):
+    v, t = strip(30, 4)
+    shapes = {"rest": v * 20 + [40, 100], "curl": curl(v, 1.5 * np.pi) * 20 + [150, 100],
+              "tilt": rotate(v * 20 + [40, 100], 0.8, (40, 110))}
+    rig = nwm.rig_from_meshes(t, shapes, {"rest": (0, 0), "curl": (1, 0), "tilt": (0.3, 1)})
+    for pid, col in COLOURS.items():
+        rig.parts[0].shapes[pid].style = Style(fill=col, stroke=(0, 0, 0, 1), stroke_width=1.5)
+    path = tmp_path / "strip.json"
+    nwm.save(rig, path)
+    return path
+
+
+def _path_points(d):
+    return np.array([[float(a), float(b)] for a, b in re.findall(r"(-?[\d.]+),(-?[\d.]+)", d)])
+
+
+def test_pose_writes_the_interpolated_outline_and_blended_style(rig_file, tmp_path, capsys):
+    out = tmp_path / "pose.svg"
+    assert main(["pose", str(rig_file), "--at", "0.5,0.2", "-o", str(out)]) == 0
+    assert "wrote" in capsys.readouterr().out
+    root = ET.parse(out).getroot()
+    paths = root.findall(f"{SVG}path")
+    assert len(paths) == 1
+    rig = nwm.load(rig_file)
+    frame = nwm.Interpolator(rig).frame((0.5, 0.2))
+    part = rig.parts[0]
+    expected = frame.parts["body"].vertices[part.boundary[0]]
+    assert np.max(np.abs(_path_points(paths[0].get("d")) - expected)) < 1e-3
+    fill = frame.parts["body"].style.fill
+    assert paths[0].get("fill") == "#" + "".join(f"{round(c * 255):02x}" for c in fill[:3])
+    assert float(root.get("width")) == rig.canvas.width
+
+
+def test_pose_options_and_bad_inputs(rig_file, tmp_path, capsys):
+    lin = tmp_path / "lin.svg"
+    assert main(["pose", str(rig_file), "--at", "0.5,0", "--mode", "linear", "--no-shear-limiting",
+                 "--method", "barycentric", "-o", str(lin)]) == 0
+    rig = nwm.load(rig_file)
+    w = nwm.Interpolator(rig, method="barycentric").weight_array((0.5, 0.0))
+    blend = np.einsum("n,nvk->vk", w, np.stack([rig.parts[0].shapes[p].vertices for p in rig.pose_ids]))
+    d = ET.parse(lin).getroot().find(f"{SVG}path").get("d")
+    assert np.max(np.abs(_path_points(d) - blend[rig.parts[0].boundary[0]])) < 1e-3
+    for at in ("nan,0", "1", "a,b"):  # argparse usage errors: exit 2
+        with pytest.raises(SystemExit) as info:
+            main(["pose", str(rig_file), "--at", at, "-o", str(tmp_path / "x.svg")])
+        assert info.value.code == 2
+    assert main(["pose", str(rig_file), "--at", "0,0", "-o", str(tmp_path / "x.gif")]) == 2
+    assert not (tmp_path / "x.svg").exists() and not (tmp_path / "x.gif").exists()
+    png = tmp_path / "x.png"
+    code = main(["pose", str(rig_file), "--at", "0,0", "-o", str(png)])
+    from nwaymorph_fmt import render
+
+    if hasattr(render, "write_frame_png"):  # the renderer has landed: the hook must work
+        assert code == 0 and png.exists()
+    else:
+        assert code == 2 and not png.exists()
+        assert "renderer" in capsys.readouterr().err
+
+
+def test_weights_picture_shows_pose_colours_at_the_poses(rig_file, tmp_path):
+    out = tmp_path / "w.png"
+    assert main(["weights", str(rig_file), "-o", str(out), "--size", "300", "--no-labels"]) == 0
+    img = Image.open(out)
+    assert img.mode == "RGB" and img.width == 300
+    rig = nwm.load(rig_file)
+    dom = rig.pose_space.resolved_domain(rig.positions)
+    lo, hi = np.array(dom.min), np.array(dom.max)
+    pad = 0.06 * (hi - lo)
+    lo, hi = lo - pad, hi + pad
+    px = np.asarray(img, dtype=float)
+    cols = pose_colors(3) * 255
+    for k, pose in enumerate(rig.poses):
+        x = (pose.position[0] - lo[0]) / (hi[0] - lo[0]) * img.width
+        y = (hi[1] - pose.position[1]) / (hi[1] - lo[1]) * img.height
+        assert np.max(np.abs(px[int(y), int(x)] - cols[k])) < 12, pose.id
+    # and the field itself: a point between the poses, away from markers and lines
+    f = nwm.Interpolator(rig).weight_function
+    u, v = 0.35, 0.3
+    w = f(np.array([[u, v]]))[0]
+    x = int((u - lo[0]) / (hi[0] - lo[0]) * img.width)
+    y = int((hi[1] - v) / (hi[1] - lo[1]) * img.height)
+    assert np.max(np.abs(px[y, x] - np.clip(w @ cols, 0, 255))) < 12
+
+
+def test_weights_refuses_non_png(rig_file, tmp_path):
+    assert main(["weights", str(rig_file), "-o", str(tmp_path / "w.jpg")]) == 2
+    assert not (tmp_path / "w.jpg").exists()
+
+
+def test_deform_adds_a_pose_with_stored_handles(rig_file, tmp_path):
+    rig = nwm.load(rig_file)
+    rest = rig.parts[0].shapes["rest"].vertices
+    x = rest[:, 0]
+    left, right = np.flatnonzero(x == x.min()), np.flatnonzero(x == x.max())
+    target = rest.copy()
+    target[right] = rotate(rest[right], np.radians(60), center=(140.0, 110.0))
+    handles = {"handles": [{"vertex": int(i), "position": [float(target[i, 0]), float(target[i, 1])]}
+                           for i in np.concatenate([left, right])]}
+    hfile = tmp_path / "h.json"
+    hfile.write_text(json.dumps(handles))
+    out = tmp_path / "out.json"
+    assert main(["deform", str(rig_file), "--base", "rest", "--handles", str(hfile), "--as", "lift",
+                 "--at", "1,1", "-o", str(out)]) == 0
+    new = nwm.load(out)
+    assert new.pose_ids == ["rest", "curl", "tilt", "lift"] and new.pose("lift").position == (1.0, 1.0)
+    part = new.parts[0]
+    lifted = part.shapes["lift"].vertices
+    idx = np.concatenate([left, right])
+    assert np.allclose(lifted[idx], target[idx])
+    assert signed_areas(lifted, part.triangles).min() > 0
+    dfm = part.correspondence.deformations["lift"]
+    assert dfm.base == "rest" and sorted(dfm.handles) == sorted(int(i) for i in idx)
+    assert part.shapes["lift"].style.fill == pytest.approx(COLOURS["rest"])
+    assert nwm.validate(out).ok
+    # the new pose is reproduced at its point
+    frame = nwm.Interpolator(new).frame((1.0, 1.0))
+    assert np.max(np.abs(frame.parts["body"].vertices - lifted)) < 1e-6 * 300
+
+
+@pytest.mark.parametrize("content, needle", [
+    ("{not json", ":1:2:"),
+    ('{"handles": [{"vertex": 0}]}', "/handles/0"),
+    ('{"handles": [{"vertex": 99999, "position": [0, 0]}, {"vertex": 1, "position": [0, 0]}]}', "does not exist"),
+    ('{"parts": {"arm": []}}', "/parts/arm"),
+    ('{"handles": [{"vertex": 0, "position": [0, 0]}]}', "at least two"),
+])
+def test_deform_bad_handles_are_located(rig_file, tmp_path, capsys, content, needle):
+    hfile = tmp_path / "h.json"
+    hfile.write_text(content)
+    out = tmp_path / "out.json"
+    assert main(["deform", str(rig_file), "--base", "rest", "--handles", str(hfile), "--as", "x",
+                 "--at", "2,2", "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert needle in err and "Traceback" not in err
+    assert not out.exists()
+
+
+def test_deform_refuses_existing_pose_unknown_base_and_coincident_point(rig_file, tmp_path, capsys):
+    hfile = tmp_path / "h.json"
+    hfile.write_text('{"handles": [{"vertex": 0, "position": [0, 0]}, {"vertex": 1, "position": [1, 1]}]}')
+    out = tmp_path / "out.json"
+    base = ["deform", str(rig_file), "--handles", str(hfile), "-o", str(out)]
+    assert main(base + ["--base", "rest", "--as", "curl", "--at", "3,3"]) == 2
+    assert main(base + ["--base", "nope", "--as", "new", "--at", "3,3"]) == 2
+    assert main(base + ["--base", "rest", "--as", "new", "--at", "1,0"]) == 2
+    assert not out.exists()
