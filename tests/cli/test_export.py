@@ -170,3 +170,20 @@ def test_progress_bar_only_on_a_terminal(rig_file, tmp_path, monkeypatch, capsys
     assert "\r" in err and "8/8" in err and err.endswith("\n")
     assert _export(rig_file, tmp_path / "q.gif", "--quiet") == 0
     assert capsys.readouterr().err == ""
+
+
+def test_frame0_equals_nwaymorph_pose_png(rig_file, tmp_path):
+    """`nwaymorph pose RIG --at START -o pose.png` is frame 0 of every raster export (default size)."""
+    start = nwm.load(rig_file).paths[0].keys[0].point
+    assert main(["pose", str(rig_file), "--at", f"{start[0]!r},{start[1]!r}", "-o", str(tmp_path / "pose.png")]) == 0
+    pose = _png(tmp_path / "pose.png")
+    assert pose.shape == (64, 64, 4) and pose[..., 3].any()
+    base = ["export", str(rig_file), "--path", "sweep"]
+    assert main([*base, "-o", str(tmp_path / "a.apng")]) == 0
+    np.testing.assert_array_equal(_png(tmp_path / "a.apng"), pose)
+    assert main([*base, "-o", f"{tmp_path}/seq/"]) == 0
+    np.testing.assert_array_equal(_png(tmp_path / "seq" / "sweep_0000.png"), pose)
+    assert main([*base, "-o", str(tmp_path / "s.png"), "-O", "trim=false", "-O", "padding=0"]) == 0
+    np.testing.assert_array_equal(_png(tmp_path / "s.png")[:, :64], pose)
+    assert main([*base, "-o", str(tmp_path / "a.gif")]) == 0
+    np.testing.assert_array_equal(_png(tmp_path / "a.gif")[..., 3] == 255, pose[..., 3] >= 128)

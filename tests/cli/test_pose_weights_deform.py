@@ -13,7 +13,7 @@ from nwaymorph_fmt.cli import main
 from nwaymorph_fmt.cli.weights import pose_colors
 from nwaymorph_fmt.model import Style
 from nwaymorph_fmt.solve.operators import signed_areas
-from solve.meshes import curl, rotate, strip
+from ..solve.meshes import curl, rotate, strip
 
 SVG = "{http://www.w3.org/2000/svg}"
 COLOURS = {"rest": (0.9, 0.2, 0.2, 1.0), "curl": (0.2, 0.3, 0.9, 1.0), "tilt": (0.1, 0.7, 0.2, 0.5)}

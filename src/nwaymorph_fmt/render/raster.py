@@ -32,7 +32,7 @@ from ..io.atomic import write_bytes_atomic
 from ..model.rig import boundary_loops
 from .assets import decode_image
 
-__all__ = ["Viewport", "fit_viewport", "Renderer", "render_frame", "encode_png", "save_png", "to_straight_rgba8",
+__all__ = ["Viewport", "fit_viewport", "Renderer", "render_frame", "encode_png", "save_png", "write_frame_png", "to_straight_rgba8",
            "boundary_edges", "skirt",
            "MAX_OUTPUT_PIXELS"]
 
@@ -425,3 +425,12 @@ def encode_png(rgba) -> bytes:
 def save_png(path, rgba) -> None:
     """Write an (H, W, 4) uint8 RGBA array to ``path`` as PNG, atomically."""
     write_bytes_atomic(path, encode_png(rgba))
+
+
+def write_frame_png(rig, frame, path, **options) -> None:
+    """Render ``frame`` (options as :func:`render_frame`) and write it to ``path`` as PNG, atomically.
+
+    This is what ``nwaymorph pose RIG --at U,V -o OUT.png`` calls; with default options its
+    pixels equal frame 0 of a raster export whose path starts at ``(U, V)``.
+    """
+    save_png(path, render_frame(rig, frame, **options))
