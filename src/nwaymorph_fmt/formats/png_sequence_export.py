@@ -25,7 +25,7 @@ from pathlib import Path
 from ..errors import ExportError
 from ..io.atomic import write_bytes_atomic, write_text_atomic
 from ..render.raster import encode_png
-from .raster_common import RasterOptions, render_clip
+from .raster_common import RasterOptions, iter_rendered
 
 __all__ = ["PngSequenceExporter", "PngSequenceOptions", "INDEX_NAME", "SEQUENCE_FORMAT", "replace_folder"]
 
@@ -118,23 +118,23 @@ class PngSequenceExporter:
             raise ExportError(f"bad name_template {opts.name_template!r}: {exc}") from None
         if len(set(names)) != len(names) or any(Path(n).name != n or not n.endswith(".png") for n in names):
             raise ExportError(f"name_template {opts.name_template!r} must give distinct plain *.png file names")
-        images = render_clip(clip, opts, progress)
-        h, w = images[0].shape[:2]
         durations = clip.frame_durations(1000)
-        index = {
-            "format": SEQUENCE_FORMAT, "version": "1.0", "path": clip.path_id, "fps": float(clip.fps),
-            "loop": bool(clip.loop), "size": {"w": w, "h": h},
-            "frames": [{"file": n, "time": round(float(t), 9), "duration": int(d)}
-                       for n, t, d in zip(names, clip.times, durations)],
-        }
         out = Path(out_path)
-        files = []
+        files, size = [], None
         with replace_folder(out) as tmp:
-            for name, im in zip(names, images):
+            for name, im in zip(names, iter_rendered(clip, opts, progress)):  # one frame in memory at a time
+                size = (im.shape[1], im.shape[0])
                 data = encode_png(im)
                 write_bytes_atomic(tmp / name, data)
                 files.append({"path": str(out / name), "bytes": len(data)})
+            index = {
+                "format": SEQUENCE_FORMAT, "version": "1.0", "path": clip.path_id, "fps": float(clip.fps),
+                "loop": bool(clip.loop), "size": {"w": size[0], "h": size[1]},
+                "frames": [{"file": n, "time": round(float(t), 9), "duration": int(d)}
+                           for n, t, d in zip(names, clip.times, durations)],
+            }
             text = json.dumps(index, indent=1) + "\n"
             write_text_atomic(tmp / INDEX_NAME, text)
             files.append({"path": str(out / INDEX_NAME), "bytes": len(text.encode("utf-8"))})
-        return {"format": self.id, "files": files, "frames": len(images), "frame_size": [w, h]}
+        w, h = size
+        return {"format": self.id, "files": files, "frames": len(names), "frame_size": [w, h]}

@@ -9,7 +9,7 @@ import numpy as np
 from ..errors import ExportError
 from ..render.raster import Renderer
 
-__all__ = ["RasterOptions", "render_clip", "output_suffix"]
+__all__ = ["RasterOptions", "iter_rendered", "render_clip", "output_suffix"]
 
 
 @dataclass(slots=True)
@@ -39,36 +39,40 @@ class RasterOptions:
     base_dir: str | None = None
 
 
-def render_clip(clip, options: RasterOptions, progress=None) -> list[np.ndarray]:
-    """Render every frame of ``clip``.
+def iter_rendered(clip, options: RasterOptions, progress=None):
+    """Render the frames of ``clip`` one at a time.
 
     Parameters
     ----------
     clip : Clip
     options : RasterOptions
     progress : callable(done, total), optional
+        Called after each frame.
 
-    Returns
-    -------
-    list of (H, W, 4) uint8 ndarray
-        Straight-alpha RGBA, one per frame.
+    Yields
+    ------
+    (H, W, 4) uint8 ndarray
+        Straight-alpha RGBA, one per frame, so a long clip need not be held in memory.
 
     Raises
     ------
     ExportError
-        For a clip without frames or bad rendering options.
+        For a clip without frames or bad rendering options (raised before the first frame).
     """
     if not clip.frames:
         raise ExportError(f"clip of path {clip.path_id!r} has no frames")
     renderer = Renderer(clip.rig, size=options.size, scale=options.scale, supersample=options.supersample,
                         background=options.background, base_dir=options.base_dir)
-    out = []
     total = len(clip.frames)
     for i, frame in enumerate(clip.frames):
-        out.append(renderer.render(frame))
+        yield renderer.render(frame)
         if progress is not None:
             progress(i + 1, total)
-    return out
+
+
+def render_clip(clip, options: RasterOptions, progress=None) -> list[np.ndarray]:
+    """Every frame of ``clip`` rendered (see :func:`iter_rendered`), as a list."""
+    return list(iter_rendered(clip, options, progress))
 
 
 def output_suffix(out_path, allowed, fmt):

@@ -32,7 +32,7 @@ from ..errors import ExportError
 from ..io.atomic import atomic_write
 from ..render.raster import encode_png
 from .exporter import file_entry
-from .raster_common import RasterOptions, output_suffix, render_clip
+from .raster_common import RasterOptions, iter_rendered, output_suffix
 
 __all__ = ["SpritesheetExporter", "SpritesheetOptions", "trim_box", "shelf_pack", "sheet_document"]
 
@@ -190,13 +190,18 @@ class SpritesheetExporter:
         output_suffix(out_path, (".png", ".json"), "spritesheet")
         png_path, json_path = Path(out_path).with_suffix(".png"), Path(out_path).with_suffix(".json")
         names = _frame_names(opts.name_template, clip.path_id, len(clip.frames))
-        images = render_clip(clip, opts, progress)
-        h, w = images[0].shape[:2]
-        boxes = np.array([trim_box(im) if opts.trim else (0, 0, w, h) for im in images], dtype=np.int64)
+        crops, boxes, size = [], [], None
+        for im in iter_rendered(clip, opts, progress):  # keep only the trimmed crops in memory
+            size = (im.shape[1], im.shape[0])
+            bx, by, bw, bh = trim_box(im) if opts.trim else (0, 0, size[0], size[1])
+            crops.append(im[by:by + bh, bx:bx + bw].copy())
+            boxes.append((bx, by, bw, bh))
+        w, h = size
+        boxes = np.array(boxes, dtype=np.int64)
         positions, (aw, ah) = shelf_pack(boxes[:, 2:], opts.padding, opts.max_width)
         atlas = np.zeros((ah, aw, 4), dtype=np.uint8)
-        for im, (bx, by, bw, bh), (px, py) in zip(images, boxes, positions):
-            atlas[py:py + bh, px:px + bw] = im[by:by + bh, bx:bx + bw]
+        for crop, (_, _, bw, bh), (px, py) in zip(crops, boxes, positions):
+            atlas[py:py + bh, px:px + bw] = crop
         trimmed = [bool(opts.trim and (bw, bh) != (w, h)) for _, _, bw, bh in boxes]
         doc = sheet_document(names, np.c_[positions, boxes[:, 2:]], boxes, (w, h), clip.frame_durations(1000),
                              image=png_path.name, atlas_size=(aw, ah), path_id=clip.path_id, trimmed=trimmed,
@@ -208,4 +213,4 @@ class SpritesheetExporter:
             fpng.write(png_bytes)
             fjson.write(text)
         return {"format": self.id, "files": [file_entry(png_path), file_entry(json_path)],
-                "frames": len(images), "frame_size": [w, h], "atlas_size": [aw, ah]}
+                "frames": len(crops), "frame_size": [w, h], "atlas_size": [aw, ah]}
