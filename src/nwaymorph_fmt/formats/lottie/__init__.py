@@ -1,0 +1,12 @@
+"""Building blocks of the Lottie and animated-SVG exporters.
+
+- :mod:`.tracks`: a clip's frames as per-part arrays (vertices, styles, texture weights);
+- :mod:`.mesh`: per-triangle affine maps, their rotation-scale-rotation decomposition, grown
+  texture-space masks and the layer opacities that blend pose textures;
+- :mod:`.reduction`: keyframe reduction within a tolerance;
+- :mod:`.keyframes`: Lottie animated and static properties;
+- :mod:`.document`: the Lottie document builder.
+
+The Lottie format is specified at https://lottie.github.io/lottie-spec/1.0/ (schema shipped
+by the PyPI package ``lottie-specs``).
+"""

@@ -1,0 +1,295 @@
+"""A clip's frames as per-part arrays, the form the Lottie and SVG exporters write from.
+
+The clip is the animation helper's ``Clip`` (``nwaymorph_fmt.anim``): ``rig``, ``path_id``,
+``fps``, ``loop``, ``times`` (F,), ``points`` (F, 2) and ``frames`` (F Frame objects). Only
+these attributes are read, so any object that has them works.
+"""
+
+from __future__ import annotations
+
+import base64
+import io
+import math
+from dataclasses import dataclass, fields
+from pathlib import Path, PurePosixPath
+
+import numpy as np
+
+from ...errors import ExportError
+from ...io.atomic import write_bytes_atomic
+from ...model import Part, Texture
+
+__all__ = [
+    "PartTrack", "part_tracks", "frame_numbers", "image_data_uri", "canvas_size", "render_pngs",
+    "coerce_options", "check_export_options", "write_export", "TRANSPARENT",
+]
+
+TRANSPARENT = (0.0, 0.0, 0.0, 0.0)
+
+
+@dataclass(slots=True)
+class PartTrack:
+    """One part over all frames of a clip.
+
+    Attributes
+    ----------
+    part : Part
+    vertices : (F, V, 2) float ndarray
+    fill, stroke : (F, 4) float ndarray or None
+        Straight RGBA per frame; ``None`` when never drawn (a frame without it has alpha 0).
+    stroke_width : (F,) float ndarray
+    opacity : (F,) float ndarray
+    textures : list of (int, Texture)
+        Rig pose index and texture of every pose whose shape of this part has one.
+    texture_weights : (F, K) float ndarray
+        Texture weights of those K poses, renormalised to sum to 1 (empty when K = 0).
+    """
+
+    part: Part
+    vertices: np.ndarray
+    fill: np.ndarray | None
+    stroke: np.ndarray | None
+    stroke_width: np.ndarray
+    opacity: np.ndarray
+    textures: list[tuple[int, Texture]]
+    texture_weights: np.ndarray
+
+    @property
+    def textured(self) -> bool:
+        return bool(self.textures)
+
+
+def _colors(styles, attr):
+    values = [getattr(s, attr) for s in styles]
+    if all(v is None for v in values):
+        return None
+    return np.array([TRANSPARENT if v is None else tuple(v) for v in values], dtype=np.float64).reshape(-1, 4)
+
+
+def part_tracks(clip) -> list[PartTrack]:
+    """Per-part arrays of ``clip``, in draw order (bottom part first).
+
+    Raises
+    ------
+    ExportError
+        If the clip has no frames, or a frame misses a part or has a wrong vertex count
+        (pointer ``/frames/<f>/parts/<id>``).
+    """
+    frames = list(clip.frames)
+    if not frames:
+        raise ExportError("the clip has no frames", pointer="/frames")
+    rig = clip.rig
+    pose_ids = rig.pose_ids
+    tracks = []
+    for part in rig.parts_in_draw_order():
+        n = part.vertex_count
+        pfs = []
+        for f, frame in enumerate(frames):
+            pf = frame.parts.get(part.id)
+            if pf is None:
+                raise ExportError(f"frame {f} has no part {part.id!r}", pointer=f"/frames/{f}/parts")
+            if np.shape(pf.vertices) != (n, 2):
+                raise ExportError(
+                    f"part {part.id!r} has {np.shape(pf.vertices)} vertices in frame {f}, expected ({n}, 2)",
+                    pointer=f"/frames/{f}/parts/{part.id}",
+                )
+            pfs.append(pf)
+        vertices = np.stack([np.asarray(pf.vertices, dtype=np.float64) for pf in pfs])
+        if not np.isfinite(vertices).all():
+            bad = int(np.nonzero(~np.isfinite(vertices).all(axis=(1, 2)))[0][0])
+            raise ExportError(f"part {part.id!r} has non-finite vertices", pointer=f"/frames/{bad}/parts/{part.id}")
+        styles = [pf.style for pf in pfs]
+        textures = [
+            (i, part.shapes[pid].texture)
+            for i, pid in enumerate(pose_ids)
+            if pid in part.shapes and part.shapes[pid].texture is not None
+        ]
+        if textures:
+            tw = np.stack([np.asarray(pf.texture_weights, dtype=np.float64) for pf in pfs])
+            if tw.shape != (len(frames), len(pose_ids)):
+                raise ExportError(
+                    f"part {part.id!r} has texture weights of shape {tw.shape[1:]}, expected ({len(pose_ids)},)",
+                    pointer=f"/frames/0/parts/{part.id}/texture_weights",
+                )
+            tw = np.clip(tw[:, [i for i, _ in textures]], 0.0, None)
+            total = tw.sum(axis=1, keepdims=True)
+            tw = np.where(total > 0, tw / np.where(total > 0, total, 1.0), 1.0 / len(textures))
+        else:
+            tw = np.zeros((len(frames), 0))
+        tracks.append(
+            PartTrack(
+                part=part,
+                vertices=vertices,
+                fill=_colors(styles, "fill"),
+                stroke=_colors(styles, "stroke"),
+                stroke_width=np.array([s.stroke_width for s in styles], dtype=np.float64),
+                opacity=np.array([s.opacity for s in styles], dtype=np.float64),
+                textures=textures,
+                texture_weights=tw,
+            )
+        )
+    return tracks
+
+
+def frame_numbers(clip) -> np.ndarray:
+    """Frame numbers of the clip's frames: ``(times - times[0]) * fps``.
+
+    Returns
+    -------
+    (F,) float ndarray
+        Strictly increasing; values within 1e-6 of an integer are snapped to it.
+
+    Raises
+    ------
+    ExportError
+        If the clip has no frames, ``fps`` is not positive or the times do not increase strictly.
+    """
+    if not len(clip.frames):
+        raise ExportError("the clip has no frames", pointer="/frames")
+    fps = float(clip.fps)
+    if not np.isfinite(fps) or fps <= 0:
+        raise ExportError(f"fps must be positive, not {clip.fps!r}", pointer="/fps")
+    times = np.asarray(clip.times, dtype=np.float64).reshape(-1)
+    if len(times) != len(clip.frames):
+        raise ExportError(f"clip has {len(times)} times but {len(clip.frames)} frames", pointer="/times")
+    t = (times - times[0]) * fps if len(times) else times
+    if len(t) > 1 and not (np.diff(t) > 0).all():
+        raise ExportError("clip times must increase strictly", pointer="/times")
+    snapped = np.round(t)
+    return np.where(np.abs(t - snapped) < 1e-6, snapped, t)
+
+
+def image_data_uri(rig, image_id: str, base_dir=None) -> str:
+    """A ``data:`` URI of the rig image ``image_id``.
+
+    Parameters
+    ----------
+    rig : Rig
+    image_id : str
+    base_dir : path-like, optional
+        Folder that relative image references resolve against (default: the working folder).
+
+    Raises
+    ------
+    ExportError
+        If the image is unknown, its reference is absolute or escapes ``base_dir``, or it cannot
+        be read.
+    """
+    try:
+        image = rig.image(image_id)
+    except KeyError:
+        raise ExportError(f"texture image {image_id!r} is not among the rig's assets", pointer="/assets") from None
+    if image.uri.startswith("data:"):
+        return image.uri
+    rel = PurePosixPath(image.uri)
+    if rel.is_absolute() or ".." in rel.parts or "://" in image.uri:
+        raise ExportError(f"image {image_id!r} has an unsafe reference {image.uri!r}", pointer="/assets")
+    path = Path(base_dir or ".") / Path(*rel.parts)
+    try:
+        data = path.read_bytes()
+    except OSError as exc:
+        raise ExportError(f"cannot read image {image_id!r} from {path}: {exc.strerror}", pointer="/assets") from None
+    return f"data:{image.media_type};base64,{base64.b64encode(data).decode('ascii')}"
+
+
+def canvas_size(rig) -> tuple[int, int]:
+    """Integer output size: the rig canvas rounded up."""
+    return max(1, math.ceil(rig.canvas.width - 1e-9)), max(1, math.ceil(rig.canvas.height - 1e-9))
+
+
+def render_pngs(clip, size) -> list[bytes]:
+    """Every frame of ``clip`` rendered by :func:`nwaymorph_fmt.render.render_frame`, as PNG bytes.
+
+    Raises
+    ------
+    ExportError
+        If the renderer is not available.
+    """
+    try:
+        from ...render import render_frame
+    except ImportError as exc:
+        raise ExportError(f"frame export needs the renderer (nwaymorph_fmt.render.render_frame): {exc}") from None
+    from PIL import Image as PILImage
+
+    pngs = []
+    for frame in clip.frames:
+        rgba = np.ascontiguousarray(render_frame(clip.rig, frame, size=size), dtype=np.uint8)
+        buf = io.BytesIO()
+        PILImage.fromarray(rgba, "RGBA").save(buf, format="PNG")
+        pngs.append(buf.getvalue())
+    return pngs
+
+
+def coerce_options(cls, options):
+    """``options`` as an instance of the dataclass ``cls`` (from ``None``, an instance or a dict).
+
+    Raises
+    ------
+    ExportError
+        Unknown option names or a wrong type.
+    """
+    if options is None:
+        return cls()
+    if isinstance(options, cls):
+        return options
+    if isinstance(options, dict):
+        known = {f.name for f in fields(cls)}
+        unknown = sorted(set(options) - known)
+        if unknown:
+            raise ExportError(f"unknown option(s) {', '.join(unknown)}; known: {', '.join(sorted(known))}")
+        return cls(**options)
+    raise ExportError(f"options must be a {cls.__name__} or a dict, not {type(options).__name__}")
+
+
+def check_export_options(fmt, mode, tolerance, grow) -> None:
+    """Check the options the Lottie and SVG exporters share.
+
+    Raises
+    ------
+    ExportError
+        ``mode`` not ``layers``/``frames``, negative or non-finite ``tolerance``, ``grow``
+        outside [0, 8] pixels.
+    """
+    if mode not in ("layers", "frames"):
+        raise ExportError(f"{fmt} mode must be 'layers' or 'frames', not {mode!r}")
+    if tolerance is not None and not (isinstance(tolerance, (int, float)) and math.isfinite(tolerance) and tolerance >= 0):
+        raise ExportError(f"tolerance must be a non-negative number of pixels, not {tolerance!r}")
+    if not (isinstance(grow, (int, float)) and math.isfinite(grow) and 0 <= grow <= 8):
+        raise ExportError(f"grow must be between 0 and 8 pixels, not {grow!r}")
+
+
+def write_export(fmt, out_path, data: bytes, frames: int, exact: bytes | None = None, **extra) -> dict:
+    """Write ``data`` to ``out_path`` atomically and describe what was written.
+
+    Parameters
+    ----------
+    fmt : str
+        Exporter id.
+    out_path : path-like
+    data : bytes
+    frames : int
+    exact : bytes, optional
+        The same export without keyframe reduction, to report the bytes saved.
+    **extra
+        More report entries.
+
+    Returns
+    -------
+    dict
+        ``format``, ``path``, ``bytes``, ``frames``, the ``extra`` entries and, with ``exact``,
+        ``bytes_exact`` and ``bytes_saved``.
+
+    Raises
+    ------
+    ExportError
+        If the output folder does not exist.
+    """
+    out = Path(out_path)
+    if not out.parent.is_dir():
+        raise ExportError(f"folder {out.parent} does not exist", source=str(out_path))
+    write_bytes_atomic(out, data)
+    report = {"format": fmt, "path": str(out_path), "bytes": len(data), "frames": frames, **extra}
+    if exact is not None:
+        report["bytes_exact"] = len(exact)
+        report["bytes_saved"] = len(exact) - len(data)
+    return report

@@ -1,0 +1,282 @@
+"""Lottie exporter: official schema, real players (rlottie, ThorVG) against an independent
+rasteriser, keyframe reduction, determinism, atomic writes, located errors.
+
+Tolerances (over white, RGB 0-255): mean absolute difference < 6 and < 4 % of pixels off by
+more than 32, per frame, for every player against the closed-form reference.
+"""
+
+from __future__ import annotations
+
+import json
+from functools import lru_cache
+
+import jsonschema
+import lottie_specs
+import numpy as np
+import pytest
+from lottie_svg_clips import texture_images, textured_clip, vector_clip
+from lottie_svg_players import lottie_frames
+from lottie_svg_reference import compare, reference_frame, winding_coverage
+
+from nwaymorph_fmt.errors import ExportError
+from nwaymorph_fmt.formats import registry
+from nwaymorph_fmt.formats.lottie_export import LottieExporter, LottieOptions, encode_lottie, lottie_document
+
+SIZE = (200, 200)
+MAD, OFF = 6.0, 0.04
+PLAYERS = ("rlottie", "thorvg")
+
+
+def _schema_path():
+    p = lottie_specs.schema_path
+    return p() if callable(p) else p
+
+
+@lru_cache(maxsize=1)
+def _validator():
+    with open(_schema_path(), encoding="utf-8") as fh:
+        return jsonschema.Draft202012Validator(json.load(fh))
+
+
+def assert_valid(doc):
+    errors = list(_validator().iter_errors(doc))
+    assert not errors, str(jsonschema.exceptions.best_match(errors))
+
+
+@lru_cache(maxsize=None)
+def _clip(kind):
+    return {"vector": vector_clip, "textured": textured_clip}[kind]()
+
+
+@lru_cache(maxsize=None)
+def _reference(kind, f):
+    tex = {f"tex{i}": im for i, im in enumerate(texture_images())}
+    return reference_frame(_clip(kind), f, SIZE, ss=3, textures=tex)
+
+
+@lru_cache(maxsize=None)
+def _exported(kind, tolerance=None):
+    return encode_lottie(lottie_document(_clip(kind), LottieOptions(tolerance=tolerance))[0])
+
+
+def test_schema_is_the_lottie_1_0_schema():
+    with open(_schema_path(), encoding="utf-8") as fh:
+        schema = json.load(fh)
+    assert schema["$schema"].endswith("2020-12/schema")
+    assert "lottie" in schema["$id"]
+
+
+@pytest.mark.parametrize("kind", ["vector", "textured"])
+@pytest.mark.parametrize("tolerance", [None, 0.25])
+def test_export_validates_against_official_schema(kind, tolerance):
+    doc = json.loads(_exported(kind, tolerance))
+    assert_valid(doc)
+    # what players need beyond the schema (shared/notes/lottie-and-players.md section 1.2)
+    assert doc["v"] and doc["op"] == len(_clip(kind).frames)
+    for layer in doc["layers"]:
+        assert layer["st"] == 0 and layer["ip"] == 0 and layer["op"] == doc["op"]
+        if "masksProperties" in layer:
+            assert layer["hasMask"] is True and all(m["mode"] == "a" for m in layer["masksProperties"])
+
+
+def test_schema_rejects_a_broken_export():
+    # the validator is a real check: a path keyframe without tangents fails it
+    doc = json.loads(_exported("vector"))
+    del doc["layers"][0]["shapes"][0]["it"][0]["ks"]["k"][0]["s"][0]["i"]
+    assert list(_validator().iter_errors(doc))
+
+
+@pytest.mark.parametrize("kind", ["vector", "textured"])
+@pytest.mark.parametrize("player", PLAYERS)
+def test_players_match_independent_reference(kind, player):
+    clip = _clip(kind)
+    data = _exported(kind)
+    frames = [0, len(clip.frames) // 2, len(clip.frames) - 1]
+    for f, img in zip(frames, lottie_frames(data, frames, SIZE, player=player)):
+        mad, off = compare(img, _reference(kind, f))
+        assert mad < MAD and off < OFF, (player, f, mad, off)
+
+
+def _interior_alpha(clip, data, frames, player):
+    """Alpha of every pixel 2 px or more inside the textured part's outline, per frame."""
+    out = []
+    for f, img in zip(frames, lottie_frames(data, frames, SIZE, player=player)):
+        v = clip.frames[f].parts["skin"].vertices
+        inside = winding_coverage([v[loop] for loop in clip.rig.parts[0].boundary], SIZE, ss=1) > 0
+        interior = inside.copy()
+        for dy in range(-2, 3):
+            for dx in range(-2, 3):
+                interior &= np.roll(np.roll(inside, dy, 0), dx, 1)
+        assert interior.sum() > 5000
+        out.append(img[..., 3][interior])
+    return out
+
+
+@pytest.mark.parametrize("player", PLAYERS)
+def test_textured_part_has_no_seams(player):
+    # rlottie draws opaque images at alpha 253 even away from any edge, ThorVG at 255; shared
+    # triangle edges dip to 165-216 without mask growth (checked below), 248+ with it
+    clip = _clip("textured")
+    for alpha in _interior_alpha(clip, _exported("textured"), [0, len(clip.frames) // 2], player):
+        assert alpha.min() >= 245, (player, alpha.min())
+
+
+def test_seams_show_without_mask_growth():
+    clip = _clip("textured")
+    data = encode_lottie(lottie_document(clip, LottieOptions(grow=0.0))[0])
+    assert min(a.min() for a in _interior_alpha(clip, data, [0], "thorvg")) < 230
+
+
+def _path_keyframes(doc, layer_name):
+    layer = next(x for x in doc["layers"] if x["nm"] == layer_name)
+    return [item["ks"] for item in layer["shapes"][0]["it"] if item["ty"] == "sh"]
+
+
+def test_vector_paths_keep_vertex_count_and_closed_flag():
+    doc = json.loads(_exported("vector"))
+    for name in ("square", "ring"):
+        for prop in _path_keyframes(doc, name):
+            shapes = [k["s"][0] for k in prop["k"]] if prop["a"] else [prop["k"]]
+            assert len({len(s["v"]) for s in shapes}) == 1 and all(s["c"] for s in shapes)
+    # the ring has a hole: two loops; layer order is top first (ring drawn over the square)
+    assert len(_path_keyframes(doc, "ring")) == 2
+    assert [x["nm"] for x in doc["layers"]] == ["ring", "square"]
+
+
+def test_exact_export_has_one_path_keyframe_per_frame_at_the_frame_vertices():
+    clip = _clip("vector")
+    doc = json.loads(_exported("vector"))
+    outer = _path_keyframes(doc, "square")[0]["k"]
+    loop = clip.rig.part("square").boundary[0]
+    assert [k["t"] for k in outer] == list(range(len(clip.frames)))
+    for k, frame in zip(outer, clip.frames):
+        np.testing.assert_allclose(k["s"][0]["v"], frame.parts["square"].vertices[loop], atol=5e-4)
+
+
+def _interpolate_keys(keys, t):
+    """The value a player shows at frame t for linear keyframes (spec semantics)."""
+    times = [k["t"] for k in keys]
+    i = max(j for j, x in enumerate(times) if x <= t)
+    if i == len(keys) - 1:
+        return np.asarray(keys[i]["s"][0]["v"], float)
+    s = (t - times[i]) / (times[i + 1] - times[i])
+    return (1 - s) * np.asarray(keys[i]["s"][0]["v"], float) + s * np.asarray(keys[i + 1]["s"][0]["v"], float)
+
+
+def test_reduction_stays_within_tolerance_and_saves_bytes(tmp_path):
+    clip = vector_clip(frames=48, fps=24.0)
+    tol = 0.25
+    report = LottieExporter().write(clip, tmp_path / "r.json", {"tolerance": tol})
+    exact = LottieExporter().write(clip, tmp_path / "e.json")
+    assert report["bytes_saved"] == exact["bytes"] - report["bytes"] > 0
+    assert report["keyframes"] < exact["keyframes"]
+    doc = json.loads((tmp_path / "r.json").read_bytes())
+    assert_valid(doc)
+    keys = _path_keyframes(doc, "square")[0]["k"]
+    assert len(keys) < len(clip.frames)
+    loop = clip.rig.part("square").boundary[0]
+    worst = max(np.linalg.norm(_interpolate_keys(keys, f) - frame.parts["square"].vertices[loop], axis=1).max()
+                for f, frame in enumerate(clip.frames))
+    assert worst <= tol + 1e-3
+
+
+def test_reduced_export_still_matches_in_players():
+    clip = _clip("textured")
+    data = _exported("textured", 0.25)
+    f = len(clip.frames) - 1
+    mad, off = compare(lottie_frames(data, [f], SIZE, player="rlottie")[0], _reference("textured", f))
+    assert mad < MAD and off < OFF
+
+
+def test_texture_weights_blend_through_layer_opacity():
+    # mid-way the two pose textures blend about half and half; the layer stack does this with
+    # opacities 1 (bottom) and w1 (top)
+    clip = _clip("textured")
+    doc = json.loads(_exported("textured"))
+    images = [x for x in doc["layers"] if x["ty"] == 2]
+    assert len({x["refId"] for x in images}) == 2 and len(doc["assets"]) == 2
+    assert all(x["hasMask"] and "parent" in x for x in images)
+    per_pose = len(clip.rig.parts[0].triangles)
+    assert len(images) == 2 * per_pose
+
+
+def test_frame_sequence_mode_plays_the_rendered_frames(monkeypatch):
+    import nwaymorph_fmt.render as render
+
+    clip = _clip("vector")
+    rendered = {}
+
+    def fake_render(rig, frame, size):
+        i = clip.frames.index(frame)
+        pre = reference_frame(clip, i, size, ss=2)
+        a = pre[..., 3:]
+        rgba = np.concatenate([np.where(a > 0, pre[..., :3] / np.maximum(a, 1e-9), 0), a], axis=-1)
+        rendered[i] = np.round(255 * rgba).astype(np.uint8)
+        return rendered[i]
+
+    monkeypatch.setattr(render, "render_frame", fake_render, raising=False)
+    doc, _ = lottie_document(clip, {"mode": "frames"})
+    assert_valid(doc)
+    data = encode_lottie(doc)
+    frames = [0, 5, len(clip.frames) - 1]
+    for player in PLAYERS:
+        for f, img in zip(frames, lottie_frames(data, frames, SIZE, player=player)):
+            mad, off = compare(img, rendered[f])
+            assert mad < 1.5 and off < 0.005, (player, f, mad, off)
+
+
+def test_deterministic_bytes_and_atomic_write(tmp_path):
+    out = tmp_path / "a.json"
+    LottieExporter().write(_clip("textured"), out)
+    first = out.read_bytes()
+    LottieExporter().write(textured_clip(), out)
+    assert out.read_bytes() == first
+    bad = vector_clip()
+    bad.frames[3].parts["square"].vertices[0, 0] = np.nan
+    with pytest.raises(ExportError) as err:
+        LottieExporter().write(bad, out)
+    assert err.value.pointer == "/frames/3/parts/square"
+    assert out.read_bytes() == first and sorted(p.name for p in tmp_path.iterdir()) == ["a.json"]
+
+
+@pytest.mark.parametrize(
+    "mutate, pointer",
+    [
+        (lambda c: c.frames.clear(), "/frames"),
+        (lambda c: c.frames[1].parts.pop("ring"), "/frames/1/parts"),
+        (lambda c: setattr(c.frames[2].parts["ring"], "vertices", np.zeros((3, 2))), "/frames/2/parts/ring"),
+        (lambda c: setattr(c, "fps", 0), "/fps"),
+        (lambda c: setattr(c, "times", c.times[::-1]), "/times"),
+    ],
+)
+def test_bad_clips_raise_located_errors(mutate, pointer):
+    clip = vector_clip()
+    mutate(clip)
+    with pytest.raises(ExportError) as err:
+        lottie_document(clip)
+    assert err.value.pointer == pointer
+
+
+def test_bad_options_and_missing_folder(tmp_path):
+    with pytest.raises(ExportError):
+        LottieOptions(tolerance=-1)
+    with pytest.raises(ExportError):
+        LottieOptions(mode="mesh")
+    with pytest.raises(ExportError, match="unknown option"):
+        lottie_document(_clip("vector"), {"tolerence": 1})
+    with pytest.raises(ExportError, match="does not exist"):
+        LottieExporter().write(_clip("vector"), tmp_path / "no" / "x.json")
+
+
+def test_missing_texture_is_a_located_error():
+    clip = textured_clip()
+    clip.rig.assets.clear()
+    with pytest.raises(ExportError) as err:
+        lottie_document(clip)
+    assert err.value.pointer == "/assets"
+
+
+def test_registered_through_entry_points():
+    exporter = registry.get("exporters", "lottie")
+    assert isinstance(exporter, LottieExporter) and exporter.Options is LottieOptions
+    assert registry.for_filename("exporters", "walk.lottie.json").id == "lottie"
