@@ -13,7 +13,17 @@ from dataclasses import dataclass, field
 import numpy as np
 from PIL import Image as PILImage
 
-from nwaymorph_fmt.model import Canvas, Image, Part, Pose, Rig, Shape, Style, Texture, boundary_loops
+from nwaymorph_fmt.model import (
+    Canvas,
+    Image,
+    Part,
+    Pose,
+    Rig,
+    Shape,
+    Style,
+    Texture,
+    boundary_loops,
+)
 from nwaymorph_fmt.solve.frame import Frame, PartFrame
 
 __all__ = ["Clip", "grid_mesh", "vector_clip", "textured_clip", "texture_images", "rotation"]

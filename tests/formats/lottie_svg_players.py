@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-
 import numpy as np
 
 __all__ = ["unpremultiply", "rlottie_frame", "thorvg_frame", "lottie_frames", "resvg_rgba"]

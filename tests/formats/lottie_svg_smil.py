@@ -17,12 +17,14 @@ from lxml import etree
 __all__ = ["freeze", "signature", "NUMBER"]
 
 NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
+HEX = re.compile(r"#[0-9a-fA-F]{6}\b")
 SVG = "{http://www.w3.org/2000/svg}"
 
 
 def signature(value: str) -> str:
-    """The value with every number replaced by ``#`` (command letters and separators stay)."""
-    return NUMBER.sub("#", value)
+    """The value with every number (and ``#rrggbb`` colour) replaced by ``#``: the command
+    letters and separators that must agree between values for browsers to interpolate."""
+    return NUMBER.sub("#", HEX.sub("#", value))
 
 
 def _hex_to_rgb(v):

@@ -14,13 +14,19 @@ import jsonschema
 import lottie_specs
 import numpy as np
 import pytest
-from lottie_svg_clips import texture_images, textured_clip, vector_clip
-from lottie_svg_players import lottie_frames
-from lottie_svg_reference import compare, reference_frame, winding_coverage
 
 from nwaymorph_fmt.errors import ExportError
 from nwaymorph_fmt.formats import registry
-from nwaymorph_fmt.formats.lottie_export import LottieExporter, LottieOptions, encode_lottie, lottie_document
+from nwaymorph_fmt.formats.lottie_export import (
+    LottieExporter,
+    LottieOptions,
+    encode_lottie,
+    lottie_document,
+)
+
+from .lottie_svg_clips import texture_images, textured_clip, vector_clip
+from .lottie_svg_players import lottie_frames
+from .lottie_svg_reference import compare, reference_frame, winding_coverage
 
 SIZE = (200, 200)
 MAD, OFF = 6.0, 0.04
@@ -280,3 +286,22 @@ def test_registered_through_entry_points():
     exporter = registry.get("exporters", "lottie")
     assert isinstance(exporter, LottieExporter) and exporter.Options is LottieOptions
     assert registry.for_filename("exporters", "walk.lottie.json").id == "lottie"
+
+
+def test_relative_texture_files_resolve_against_base_dir(tmp_path):
+    import base64
+
+    clip = textured_clip()
+    embedded = {}
+    for a in clip.rig.assets:
+        (tmp_path / f"{a.id}.png").write_bytes(base64.b64decode(a.uri.split(",", 1)[1]))
+        embedded[a.id] = a.uri
+        a.uri = f"{a.id}.png"
+    doc, _ = lottie_document(clip, {"base_dir": str(tmp_path)})
+    assert [x["p"] for x in doc["assets"]] == [embedded["tex1"], embedded["tex0"]]  # top pose first
+    with pytest.raises(ExportError) as err:
+        lottie_document(clip)  # no folder given: relative files cannot be found
+    assert err.value.pointer.startswith("/assets/")
+    clip.rig.assets[0].uri = "../escape.png"
+    with pytest.raises(ExportError, match="'..'"):
+        lottie_document(clip, {"base_dir": str(tmp_path)})

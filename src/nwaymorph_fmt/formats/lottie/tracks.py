@@ -7,15 +7,15 @@ these attributes are read, so any object that has them works.
 
 from __future__ import annotations
 
-import base64
 import io
 import math
 from dataclasses import dataclass, fields
-from pathlib import Path, PurePosixPath
+from pathlib import Path
 
 import numpy as np
 
-from ...errors import ExportError
+from ...errors import ExportError, NwaymorphError
+from ...io.assets import check_uri, data_uri, image_bytes
 from ...io.atomic import write_bytes_atomic
 from ...model import Part, Texture
 
@@ -160,36 +160,33 @@ def frame_numbers(clip) -> np.ndarray:
 
 
 def image_data_uri(rig, image_id: str, base_dir=None) -> str:
-    """A ``data:`` URI of the rig image ``image_id``.
+    """A ``data:`` URI of the rig image ``image_id`` (embedded images are passed through).
 
     Parameters
     ----------
     rig : Rig
     image_id : str
     base_dir : path-like, optional
-        Folder that relative image references resolve against (default: the working folder).
+        The rig file's folder, which relative image references resolve against (and must stay
+        inside; :func:`nwaymorph_fmt.io.assets.image_bytes`).
 
     Raises
     ------
     ExportError
-        If the image is unknown, its reference is absolute or escapes ``base_dir``, or it cannot
-        be read.
+        If the image is unknown, its reference is unsafe or broken, or it cannot be read;
+        located at ``/assets/<i>/uri``.
     """
+    index = next((i for i, a in enumerate(rig.assets) if a.id == image_id), None)
+    if index is None:
+        raise ExportError(f"texture image {image_id!r} is not among the rig's assets", pointer="/assets")
+    image = rig.assets[index]
+    pointer = f"/assets/{index}/uri"
     try:
-        image = rig.image(image_id)
-    except KeyError:
-        raise ExportError(f"texture image {image_id!r} is not among the rig's assets", pointer="/assets") from None
-    if image.uri.startswith("data:"):
-        return image.uri
-    rel = PurePosixPath(image.uri)
-    if rel.is_absolute() or ".." in rel.parts or "://" in image.uri:
-        raise ExportError(f"image {image_id!r} has an unsafe reference {image.uri!r}", pointer="/assets")
-    path = Path(base_dir or ".") / Path(*rel.parts)
-    try:
-        data = path.read_bytes()
-    except OSError as exc:
-        raise ExportError(f"cannot read image {image_id!r} from {path}: {exc.strerror}", pointer="/assets") from None
-    return f"data:{image.media_type};base64,{base64.b64encode(data).decode('ascii')}"
+        if image.uri.startswith("data:") and check_uri(image.uri) is None:
+            return image.uri
+        return data_uri(image_bytes(image.uri, base_dir, pointer=pointer), image.media_type)
+    except NwaymorphError as exc:
+        raise ExportError(f"texture image {image_id!r}: {exc.message}", pointer=pointer) from None
 
 
 def canvas_size(rig) -> tuple[int, int]:
