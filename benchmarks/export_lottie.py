@@ -1,0 +1,102 @@
+"""Lottie export speed and keyframe-reduction size for a 2k-triangle vector rig, as JSON.
+
+    python benchmarks/export_lottie.py [--frames 240] [--cells 32] [--repeat 5] [--tolerance 0.25]
+
+The rig is one vector part on a cells x cells grid (2 * 32^2 = 2048 triangles, 128 boundary
+vertices), bending and turning over the frames; frames are built directly (closed form), so
+only the exporter is timed. Prints medians over repeats of: the baseline (``json.dumps`` of
+the boundary coordinates of every frame, the least any exporter pays to serialise them), the
+exact export (one keyframe per frame), the export with ``--tolerance`` pixels, their ratios,
+and the file sizes. Target: the exact 240-frame export under 1 s.
+"""
+
+import argparse
+import json
+import statistics
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from nwaymorph_fmt.formats.lottie_export import LottieOptions, encode_lottie, lottie_document
+from nwaymorph_fmt.model import Style, rig_from_meshes
+from nwaymorph_fmt.solve.frame import Frame, PartFrame
+
+
+@dataclass
+class Clip:
+    """The fields of ``nwaymorph_fmt.anim.Clip`` the exporters read."""
+
+    rig: object
+    path_id: str
+    fps: float
+    loop: bool
+    times: np.ndarray
+    points: np.ndarray
+    frames: list
+
+
+def make_clip(frames, cells):
+    xs = np.linspace(0.0, 400.0, cells + 1)
+    gx, gy = np.meshgrid(xs, xs)
+    base = np.stack([gx.ravel(), gy.ravel()], axis=1) + 56.0
+    idx = np.arange((cells + 1) ** 2).reshape(cells + 1, cells + 1)
+    a, b, c, d = idx[:-1, :-1].ravel(), idx[:-1, 1:].ravel(), idx[1:, :-1].ravel(), idx[1:, 1:].ravel()
+    tris = np.concatenate([np.stack([a, c, b], 1), np.stack([b, c, d], 1)])
+    style = Style(fill=(0.8, 0.3, 0.2, 1.0), stroke=(0.1, 0.1, 0.1, 1.0), stroke_width=2.0)
+    rig = rig_from_meshes(tris, {"a": base, "b": base[:, ::-1]}, {"a": (0, 0), "b": (1, 0)}, style=style)
+    rig.canvas.width = rig.canvas.height = 512.0
+    out = []
+    for f in range(frames):
+        s = f / max(frames - 1, 1)
+        ang = 0.8 * np.sin(2 * np.pi * s) * (base[:, 1] - 56.0) / 400.0
+        cx = base - 256.0
+        v = np.stack([np.cos(ang) * cx[:, 0] - np.sin(ang) * cx[:, 1],
+                      np.sin(ang) * cx[:, 0] + np.cos(ang) * cx[:, 1]], axis=1) * (1 + 0.1 * s) + 256.0
+        st = Style(fill=(0.8 - 0.5 * s, 0.3, 0.2 + 0.6 * s, 1.0), stroke=(0.1, 0.1, 0.1, 1.0),
+                   stroke_width=2.0 + s, opacity=1.0)
+        w = np.array([1 - s, s])
+        out.append(Frame((s, 0.0), w, {"body": PartFrame(v, st, w)}))
+    return Clip(rig, "wave", 24.0, True, np.arange(frames) / 24.0, np.zeros((frames, 2)), out)
+
+
+def _median_time(fn, repeat):
+    times, result = [], None
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        result = fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times), result
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--frames", type=int, default=240)
+    ap.add_argument("--cells", type=int, default=32)
+    ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--tolerance", type=float, default=0.25)
+    args = ap.parse_args()
+    clip = make_clip(args.frames, args.cells)
+    loop = clip.rig.parts[0].boundary[0]
+    base_s, _ = _median_time(
+        lambda: json.dumps([np.round(fr.parts["body"].vertices[loop], 3).tolist() for fr in clip.frames]), args.repeat)
+    exact_s, exact = _median_time(lambda: encode_lottie(lottie_document(clip)[0]), args.repeat)
+    opts = LottieOptions(tolerance=args.tolerance)
+    reduced_s, reduced = _median_time(lambda: encode_lottie(lottie_document(clip, opts)[0]), args.repeat)
+    print(json.dumps({
+        "frames": args.frames, "triangles": len(clip.rig.parts[0].triangles), "boundary_vertices": len(loop),
+        "repeat": args.repeat,
+        "baseline_json_dumps_s_median": round(base_s, 4),
+        "lottie_exact_s_median": round(exact_s, 4),
+        "lottie_exact_over_baseline_ratio": round(exact_s / base_s, 2),
+        "lottie_reduced_s_median": round(reduced_s, 4),
+        "lottie_reduced_over_baseline_ratio": round(reduced_s / base_s, 2),
+        "tolerance_px": args.tolerance,
+        "bytes_exact": len(exact), "bytes_reduced": len(reduced),
+        "reduced_over_exact_size_ratio": round(len(reduced) / len(exact), 3),
+        "target_s": 1.0, "meets_target": exact_s < 1.0,
+    }, indent=2))
+
+
+if __name__ == "__main__":
+    main()
