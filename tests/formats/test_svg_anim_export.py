@@ -157,3 +157,16 @@ def test_registered_through_entry_points():
     exporter = registry.get("exporters", "svg")
     assert isinstance(exporter, SvgAnimExporter)
     assert registry.for_filename("exporters", "walk.svg").id == "svg"
+
+
+def test_size_scales_through_viewbox():
+    data = svg_document(_clip("vector"), {"size": (100, 100)})
+    root = etree.fromstring(data)
+    assert (root.get("width"), root.get("height"), root.get("viewBox")) == ("100", "100", "0 0 200 200")
+    small = resvg_rgba(data)
+    assert small.shape == (100, 100, 4)
+    full = resvg_rgba(_svg("vector")).astype(float)
+    halved = full.reshape(100, 2, 100, 2, 4).mean(axis=(1, 3))
+    assert np.abs(halved[..., 3] - small[..., 3]).mean() < 4
+    with pytest.raises(ExportError):
+        SvgAnimOptions(size=(0, 10))

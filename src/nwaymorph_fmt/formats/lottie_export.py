@@ -48,7 +48,7 @@ class LottieOptions:
         check_export_options("lottie", self.mode, self.tolerance, self.grow)
 
 
-def lottie_document(clip, options=None):
+def lottie_document(clip, options=None, progress=None):
     """The Lottie document of ``clip`` as a dict, and the number of keyframes in it.
 
     Parameters
@@ -56,6 +56,8 @@ def lottie_document(clip, options=None):
     clip : Clip
         A baked clip (``rig``, ``path_id``, ``fps``, ``loop``, ``times``, ``points``, ``frames``).
     options : LottieOptions or dict, optional
+    progress : callable, optional
+        ``progress(done, total)`` per rendered frame (``frames`` mode).
 
     Returns
     -------
@@ -71,7 +73,7 @@ def lottie_document(clip, options=None):
     frames = frame_numbers(clip)
     width, height = canvas_size(clip.rig)
     if opts.mode == "frames":
-        pngs = render_pngs(clip, (width, height))
+        pngs = render_pngs(clip, (width, height), opts.base_dir, progress)
         doc = frame_sequence_document(clip.path_id, float(clip.fps), frames, pngs, width, height)
         return doc, 2 * len(pngs)
     tracks = part_tracks(clip)
@@ -96,17 +98,17 @@ class LottieExporter:
     media_type = "video/lottie+json"
     Options = LottieOptions
 
-    def write(self, clip, out_path, options=None) -> dict:
+    def write(self, clip, out_path, options=None, *, progress=None) -> dict:
         """Write ``clip`` to ``out_path`` atomically.
 
         Returns
         -------
         dict
-            ``format``, ``path``, ``bytes``, ``frames``, ``layers``, ``keyframes``; with a
+            ``format``, ``files``, ``frames``, ``bytes``, ``layers``, ``keyframes``; with a
             tolerance also ``bytes_exact`` (size without reduction) and ``bytes_saved``.
         """
         opts = coerce_options(LottieOptions, options)
-        doc, keyframes = lottie_document(clip, opts)
+        doc, keyframes = lottie_document(clip, opts, progress)
         data = encode_lottie(doc)
         exact = None
         if opts.tolerance is not None and opts.mode == "layers":

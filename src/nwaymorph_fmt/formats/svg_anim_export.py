@@ -23,6 +23,8 @@ from typing import Literal
 import numpy as np
 from lxml import etree
 
+from ..errors import ExportError
+
 from ..model import boundary_loops
 from .lottie.document import COLOR_TOLERANCE
 from .lottie.mesh import decompose_linear, grow_triangles, mask_growth, stack_opacities, triangle_affines
@@ -49,15 +51,26 @@ class SvgAnimOptions:
         Growth of texture triangle clip paths in screen pixels (hides seams).
     base_dir : str or None
         Folder that relative texture references resolve against.
+    size : (int, int) or None
+        Display width and height in pixels (the drawing scales to it through ``viewBox``);
+        ``None``: the rig canvas rounded up.
     """
 
     mode: Literal["layers", "frames"] = "layers"
     tolerance: float | None = None
     grow: float = 0.75
     base_dir: str | None = None
+    size: tuple[int, int] | None = None
 
     def __post_init__(self):
         check_export_options("svg", self.mode, self.tolerance, self.grow)
+        if self.size is not None:
+            try:
+                w, h = (int(x) for x in self.size)
+            except (TypeError, ValueError):
+                raise ExportError(f"size must be (width, height), not {self.size!r}") from None
+            if not (0 < w <= 16384 and 0 < h <= 16384):
+                raise ExportError(f"size must be between 1x1 and 16384x16384, not {w}x{h}")
 
 
 def _num(x, decimals=3) -> str:
@@ -207,7 +220,7 @@ def _flipbook(tl, root, pngs, width, height):
             tl.animate(el, "animate", "visibility", {i: v for i, v in steps}, [i for i, _ in steps], discrete=True)
 
 
-def svg_document(clip, options=None) -> bytes:
+def svg_document(clip, options=None, progress=None) -> bytes:
     """The animated SVG of ``clip`` as UTF-8 bytes (deterministic).
 
     Parameters
@@ -215,6 +228,8 @@ def svg_document(clip, options=None) -> bytes:
     clip : Clip
         A baked clip (``rig``, ``path_id``, ``fps``, ``loop``, ``times``, ``points``, ``frames``).
     options : SvgAnimOptions or dict, optional
+    progress : callable, optional
+        ``progress(done, total)`` per rendered frame (``frames`` mode).
 
     Raises
     ------
@@ -224,12 +239,13 @@ def svg_document(clip, options=None) -> bytes:
     opts = coerce_options(SvgAnimOptions, options)
     frames = frame_numbers(clip)
     width, height = canvas_size(clip.rig)
-    root = etree.Element(f"{{{SVG_NS}}}svg", {"version": "1.1", "width": str(width), "height": str(height),
+    shown = (width, height) if opts.size is None else tuple(int(x) for x in opts.size)
+    root = etree.Element(f"{{{SVG_NS}}}svg", {"version": "1.1", "width": str(shown[0]), "height": str(shown[1]),
                                               "viewBox": f"0 0 {width} {height}"}, nsmap={None: SVG_NS})
     etree.SubElement(root, f"{{{SVG_NS}}}title").text = clip.path_id
     tl = _Timeline(frames, clip.fps, clip.loop, opts.tolerance)
     if opts.mode == "frames":
-        _flipbook(tl, root, render_pngs(clip, (width, height)), width, height)
+        _flipbook(tl, root, render_pngs(clip, shown, opts.base_dir, progress), width, height)
     else:
         defs = etree.SubElement(root, f"{{{SVG_NS}}}defs")
         images: dict[str, str] = {}
@@ -252,17 +268,17 @@ class SvgAnimExporter:
     media_type = "image/svg+xml"
     Options = SvgAnimOptions
 
-    def write(self, clip, out_path, options=None) -> dict:
+    def write(self, clip, out_path, options=None, *, progress=None) -> dict:
         """Write ``clip`` to ``out_path`` atomically.
 
         Returns
         -------
         dict
-            ``format``, ``path``, ``bytes``, ``frames``; with a tolerance also ``bytes_exact``
+            ``format``, ``files``, ``frames``, ``bytes``; with a tolerance also ``bytes_exact``
             and ``bytes_saved``.
         """
         opts = coerce_options(SvgAnimOptions, options)
-        data = svg_document(clip, opts)
+        data = svg_document(clip, opts, progress)
         exact = None
         if opts.tolerance is not None and opts.mode == "layers":
             exact = svg_document(clip, replace(opts, tolerance=None))

@@ -194,8 +194,10 @@ def canvas_size(rig) -> tuple[int, int]:
     return max(1, math.ceil(rig.canvas.width - 1e-9)), max(1, math.ceil(rig.canvas.height - 1e-9))
 
 
-def render_pngs(clip, size) -> list[bytes]:
+def render_pngs(clip, size, base_dir=None, progress=None) -> list[bytes]:
     """Every frame of ``clip`` rendered by :func:`nwaymorph_fmt.render.render_frame`, as PNG bytes.
+
+    ``progress(done, total)`` is called after each frame when given.
 
     Raises
     ------
@@ -209,11 +211,14 @@ def render_pngs(clip, size) -> list[bytes]:
     from PIL import Image as PILImage
 
     pngs = []
-    for frame in clip.frames:
-        rgba = np.ascontiguousarray(render_frame(clip.rig, frame, size=size), dtype=np.uint8)
+    kwargs = {} if base_dir is None else {"base_dir": base_dir}
+    for i, frame in enumerate(clip.frames):
+        rgba = np.ascontiguousarray(render_frame(clip.rig, frame, size=size, **kwargs), dtype=np.uint8)
         buf = io.BytesIO()
         PILImage.fromarray(rgba, "RGBA").save(buf, format="PNG")
         pngs.append(buf.getvalue())
+        if progress is not None:
+            progress(i + 1, len(clip.frames))
     return pngs
 
 
@@ -268,13 +273,14 @@ def write_export(fmt, out_path, data: bytes, frames: int, exact: bytes | None = 
     exact : bytes, optional
         The same export without keyframe reduction, to report the bytes saved.
     **extra
-        More report entries.
+        More summary entries.
 
     Returns
     -------
     dict
-        ``format``, ``path``, ``bytes``, ``frames``, the ``extra`` entries and, with ``exact``,
-        ``bytes_exact`` and ``bytes_saved``.
+        The exporter-protocol summary (``nwaymorph_fmt.formats.exporter``): ``format``,
+        ``files`` (``[{"path", "bytes"}]``), ``frames``, plus ``bytes``, the ``extra`` entries
+        and, with ``exact``, ``bytes_exact`` and ``bytes_saved``.
 
     Raises
     ------
@@ -285,7 +291,8 @@ def write_export(fmt, out_path, data: bytes, frames: int, exact: bytes | None = 
     if not out.parent.is_dir():
         raise ExportError(f"folder {out.parent} does not exist", source=str(out_path))
     write_bytes_atomic(out, data)
-    report = {"format": fmt, "path": str(out_path), "bytes": len(data), "frames": frames, **extra}
+    report = {"format": fmt, "files": [{"path": str(out_path), "bytes": len(data)}], "frames": frames,
+              "bytes": len(data), **extra}
     if exact is not None:
         report["bytes_exact"] = len(exact)
         report["bytes_saved"] = len(exact) - len(data)
