@@ -13,7 +13,9 @@ from typing import Literal
 
 from ..errors import ExportError
 from .lottie.document import build_lottie, frame_sequence_document
-from .lottie.tracks import canvas_size, check_export_options, coerce_options, frame_numbers, part_tracks, render_pngs, write_export
+from .lottie.tracks import (
+    canvas_size, check_export_options, coerce_options, frame_numbers, part_tracks, render_pngs, write_export,
+)
 
 __all__ = ["LottieExporter", "LottieOptions", "lottie_document", "encode_lottie"]
 

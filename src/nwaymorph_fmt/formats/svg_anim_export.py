@@ -24,12 +24,14 @@ import numpy as np
 from lxml import etree
 
 from ..errors import ExportError
-
 from ..model import boundary_loops
 from .lottie.document import COLOR_TOLERANCE
 from .lottie.mesh import decompose_linear, grow_triangles, mask_growth, stack_opacities, triangle_affines
 from .lottie.reduction import hold_keys, linear_keys
-from .lottie.tracks import canvas_size, check_export_options, coerce_options, frame_numbers, image_data_uri, part_tracks, render_pngs, write_export
+from .lottie.tracks import (
+    canvas_size, check_export_options, coerce_options, frame_numbers, image_data_uri, part_tracks, render_pngs,
+    write_export,
+)
 
 __all__ = ["SvgAnimExporter", "SvgAnimOptions", "svg_document", "path_data", "SVG_NS"]
 
