@@ -26,7 +26,7 @@ from nwaymorph_fmt.model import (
 )
 from nwaymorph_fmt.solve.frame import Frame, PartFrame
 
-__all__ = ["Clip", "grid_mesh", "vector_clip", "textured_clip", "texture_images", "rotation"]
+__all__ = ["Clip", "grid_mesh", "vector_clip", "textured_clip", "texture_images", "rotation", "solved"]
 
 
 @dataclass
@@ -149,3 +149,11 @@ def textured_clip(frames=6, fps=6.0, n=3, size=200, tex=64):
     out = [Frame((float(k), 0.0), np.array([1 - k, k]),
                  {"skin": PartFrame(warp(k), Style(fill=None), np.array([1 - k, k]))}) for k in s]
     return Clip(rig, "bend", fps, False, np.arange(frames) / fps, np.stack([s, 0 * s], axis=1), out)
+
+
+def solved(clip):
+    """The same clip with frames from the project's solver (``Interpolator``) at its points."""
+    from nwaymorph_fmt.solve.interpolator import Interpolator
+
+    frames = Interpolator(clip.rig).frames(clip.points)
+    return Clip(clip.rig, clip.path_id, clip.fps, clip.loop, clip.times, clip.points, frames)

@@ -24,7 +24,7 @@ from nwaymorph_fmt.formats.lottie_export import (
     lottie_document,
 )
 
-from .lottie_svg_clips import texture_images, textured_clip, vector_clip
+from .lottie_svg_clips import solved, texture_images, textured_clip, vector_clip
 from .lottie_svg_players import lottie_frames
 from .lottie_svg_reference import compare, reference_frame, winding_coverage
 
@@ -305,3 +305,17 @@ def test_relative_texture_files_resolve_against_base_dir(tmp_path):
     clip.rig.assets[0].uri = "../escape.png"
     with pytest.raises(ExportError, match="'..'"):
         lottie_document(clip, {"base_dir": str(tmp_path)})
+
+
+@pytest.mark.parametrize("make", [vector_clip, textured_clip])
+def test_solver_frames_export_and_play(make):
+    # frames from the real solver (ARAP interpolation, weights, texture weights), not closed form
+    clip = solved(make())
+    doc, _ = lottie_document(clip)
+    assert_valid(doc)
+    tex = {f"tex{i}": im for i, im in enumerate(texture_images())}
+    f = len(clip.frames) // 2
+    ref = reference_frame(clip, f, SIZE, ss=2, textures=tex)
+    for player in PLAYERS:
+        mad, off = compare(lottie_frames(encode_lottie(doc), [f], SIZE, player=player)[0], ref)
+        assert mad < MAD and off < OFF, (player, mad, off)
