@@ -64,3 +64,10 @@ def test_console_script_runs(square_path):
                           capture_output=True, text=True)
     assert proc.returncode == 2 and "Traceback" not in proc.stderr + proc.stdout
     assert "DOCUMENT_TOO_DEEP" in proc.stdout
+
+
+def test_negative_point_values_are_accepted_after_at():
+    from nwaymorph_fmt.cli import _attach_negative_values
+
+    assert _attach_negative_values(["pose", "r.json", "--at", "-0.5,1", "-o", "x"]) == ["pose", "r.json", "--at=-0.5,1", "-o", "x"]
+    assert _attach_negative_values(["pose", "--at", "0.5,-1"]) == ["pose", "--at", "0.5,-1"]

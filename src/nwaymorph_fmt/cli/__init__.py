@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import re
 import sys
 
 from .. import __version__
@@ -50,10 +51,29 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+# options whose value is a point and may start with a minus sign ("--at -0.5,1")
+_POINT_OPTIONS = ("--at",)
+_NUMBERISH = re.compile(r"^-[0-9.]")
+
+
+def _attach_negative_values(argv):
+    """argparse reads "--at -0.5,1" as two options; rewrite it as "--at=-0.5,1"."""
+    out, i = [], 0
+    while i < len(argv):
+        a = argv[i]
+        if a in _POINT_OPTIONS and i + 1 < len(argv) and _NUMBERISH.match(argv[i + 1]):
+            out.append(f"{a}={argv[i + 1]}")
+            i += 2
+            continue
+        out.append(a)
+        i += 1
+    return out
+
+
 def main(argv=None) -> int:
     """Run ``nwaymorph`` with ``argv`` (default: ``sys.argv[1:]``); returns the exit code."""
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args = parser.parse_args(_attach_negative_values(list(sys.argv[1:] if argv is None else argv)))
     try:
         return int(args._run(args))
     except NwaymorphError as err:
