@@ -63,3 +63,31 @@ def validate_svg(svg_bytes):
         path = Path(tmp) / "document.svg"
         path.write_bytes(svg_bytes)
         return validate(path)
+
+
+def run_extension(cls, *args):
+    """Run extension class ``cls`` on ``args`` as Inkscape does; returns (output bytes, stderr, exit status).
+
+    The exit status is ``None`` when the extension finished, else inkex's abort status.
+    """
+    import contextlib
+    import io
+
+    out, err = io.BytesIO(), io.StringIO()
+    status = None
+    with contextlib.redirect_stderr(err):
+        try:
+            cls().run([str(a) for a in args], output=out)
+        except SystemExit as stop:
+            status = stop.code
+    return out.getvalue(), err.getvalue(), status
+
+
+def assert_aborts(cls, *args, says):
+    """``cls`` on ``args`` stops with one line on stderr containing ``says``, and no traceback."""
+    out, err, status = run_extension(cls, *args)
+    assert status not in (None, 0), f"expected an abort, got output {out[:200]!r}"
+    lines = [ln for ln in err.splitlines() if ln.strip()]
+    assert len(lines) == 1 and "Traceback" not in err, err
+    assert says in lines[0], lines[0]
+    return lines[0]

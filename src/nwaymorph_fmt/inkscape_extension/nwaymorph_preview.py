@@ -22,10 +22,9 @@ def _import(svg, layer, drawing, prefix):
         if not isinstance(child.tag, str) or etree.QName(child).localname in _SKIP:
             continue
         layer.append(child)
-    ids = {el.get("id") for el in layer.iter() if isinstance(el.tag, str) and el.get("id")}
-    for el in layer.iter():
-        if not isinstance(el.tag, str):
-            continue
+    copied = [el for el in layer.iter() if el is not layer and isinstance(el.tag, str)]
+    ids = {el.get("id") for el in copied if el.get("id")}
+    for el in copied:
         for key, value in el.attrib.items():
             if key == "id":
                 el.set(key, prefix + value)
