@@ -49,10 +49,12 @@ class NwaymorphBuild(inkex.EffectExtension):
         args += ["--tolerance", nwc.format_number(self.options.tolerance)]
         if self.options.max_area > 0:
             args += ["--max-area", nwc.format_number(self.options.max_area)]
+        name = nwc.document_name(self)
         with nwc.TempFolder() as tmp:
-            nwc.write_document(self.svg, tmp.path("drawing.svg"))
-            nwc.run_nwaymorph(command, "build", tmp.path("drawing.svg"), "-o", tmp.path("rig.json"), *args)
-            with open(tmp.path("rig.json"), encoding="utf-8") as fh:
+            nwc.write_document(self.svg, tmp.path(name))
+            # run in the folder, with a relative name: the rig's source.file is the document's name
+            nwc.run_nwaymorph(command, "build", name, "-o", "nwaymorph-rig.json", *args, cwd=tmp.root)
+            with open(tmp.path("nwaymorph-rig.json"), encoding="utf-8") as fh:
                 text = fh.read()
         try:
             rig = json.loads(text)

@@ -27,7 +27,7 @@ from lxml import etree
 
 __all__ = [
     "NS", "ROLE", "POSITION", "PATH_ATTR", "RIG_TAG", "CONFIG_FILE",
-    "add_command_argument", "find_command", "run_nwaymorph", "TempFolder",
+    "add_command_argument", "find_command", "run_nwaymorph", "document_name", "TempFolder",
     "new_id", "top_layers", "pose_layers", "role_layer", "replace_role_layer", "layer_of",
     "write_document", "read_rig", "write_rig", "format_rig", "format_number", "short_number", "safe_id_part",
     "set_position", "parse_position", "check_id", "draw_pose_space", "RigExport",
@@ -111,7 +111,7 @@ def _one_line(stderr, status, what):
     return f"{what} failed with exit status {status}"
 
 
-def run_nwaymorph(command, *args, timeout=TIMEOUT):
+def run_nwaymorph(command, *args, timeout=TIMEOUT, cwd=None):
     """Run ``command + args``; returns its standard output.
 
     The child does not inherit Inkscape's PYTHONPATH (its extension folder would shadow
@@ -130,7 +130,7 @@ def run_nwaymorph(command, *args, timeout=TIMEOUT):
     env.setdefault("PYTHONIOENCODING", "utf-8")
     try:
         done = subprocess.run(argv, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                              env=env, timeout=timeout, check=False)
+                              env=env, timeout=timeout, check=False, cwd=cwd)
     except FileNotFoundError:
         raise inkex.AbortExtension(f"cannot start {argv[0]!r}: no such program") from None
     except OSError as err:
@@ -141,6 +141,16 @@ def run_nwaymorph(command, *args, timeout=TIMEOUT):
     if done.returncode != 0:
         raise inkex.AbortExtension(_one_line(done.stderr.decode("utf-8", "replace"), done.returncode, what))
     return stdout
+
+
+def document_name(extension):
+    """The document's file name (``drawing.svg`` if never saved), ending in ``.svg``.
+
+    The copy handed to ``nwaymorph build`` carries this name, so the rig's ``source.file``
+    names the document itself, relative to its folder.
+    """
+    name = os.path.basename(extension.document_path() or "") or "drawing.svg"
+    return name if name.lower().endswith(".svg") else name + ".svg"
 
 
 class TempFolder:

@@ -1,0 +1,115 @@
+"""Build rig from layers through the real `nwaymorph build`: golden of what the extension adds, and checks.
+
+The golden covers everything the extension decides (the embedded-rig element, positions written
+back onto the layers, the locked triangulation layer and its groups, the pose-space map); the
+rig's JSON and the mesh path data are the mapping's business, so the filter replaces them with
+placeholders and the checks below test them against the rig itself.
+"""
+
+import re
+
+import numpy as np
+import pytest
+from inkex.tester import ComparisonMixin, TestCase
+from inkex.tester.filters import Compare, CompareNumericFuzzy
+
+from nwaymorph_fmt.cli import COMMANDS
+
+from ._ext import DATA, NS, SVG_DATA, assert_aborts, embedded_rig, layers, path_points, run_extension, validate_svg
+
+import nwaymorph_build  # noqa: E402  (found through _ext's sys.path entry)
+
+# `nwaymorph build` is written on its own branch; until it is on main these tests are expected
+# to fail (strict: they must start passing the moment the command exists)
+needs_build = pytest.mark.xfail("build" not in COMMANDS, reason="`nwaymorph build` is not on main yet",
+                                strict=True, raises=(AssertionError, SystemExit, OSError))
+
+
+class WithoutMappingOutput(Compare):
+    """Replace the rig JSON and the mesh path data (the mapping's output) with placeholders."""
+
+    @staticmethod
+    def filter(contents):
+        contents = re.sub(rb"<!\[CDATA\[.*?\]\]>", b"<![CDATA[RIG]]>", contents, flags=re.S)
+        return re.sub(rb'(<path id="nwaymorph-mesh-[^"]*"[^>]*?) d="[^"]*"', rb'\1 d="MESH"', contents)
+
+
+@needs_build
+class BuildGolden(ComparisonMixin, TestCase):
+    effect_class = nwaymorph_build.NwaymorphBuild
+    compare_file = "svg/poses.svg"
+    compare_filters = [WithoutMappingOutput(), CompareNumericFuzzy()]
+    comparisons_cmpfile_dict = {
+        (): "build__defaults.svg",
+        ("--reference=lean", "--draw_pose_space=false"): "build__reference_lean_no_map.svg",
+    }
+
+    @classmethod
+    def datadir(cls):
+        return str(DATA)
+
+    @classmethod
+    def data_file(cls, filename, *parts, check_exists=True):
+        return super().data_file(filename, *parts, check_exists=check_exists and filename != "refs")
+
+
+def _build(*args, document=SVG_DATA / "poses.svg"):
+    out, err, status = run_extension(nwaymorph_build.NwaymorphBuild, document, *args)
+    assert status is None and err == "", err
+    return out
+
+
+@needs_build
+def test_the_embedded_rig_is_valid_and_the_mesh_is_drawn_from_it():
+    out = _build("--max_area=500")
+    assert validate_svg(out).ok
+    rig = embedded_rig(out)
+    assert [p["id"] for p in rig["poses"]] == ["rest", "lean"]
+    assert [p["source"] for p in rig["poses"]] == [{"file": "poses.svg", "layer": "rest"},
+                                                  {"file": "poses.svg", "layer": "lean"}]
+    mesh = layers(out)["N-way triangulation"]
+    for pose in rig["poses"]:
+        group = [g for g in mesh if g.get("id") == f"nwaymorph-mesh-{pose['id']}"][0]
+        (path,) = group.iter("{*}path")
+        part = rig["parts"][0]
+        drawn = path_points(path.get("d"))
+        expected = [tuple(part["shapes"][pose["id"]]["vertices"][i]) for tri in part["triangles"] for i in tri]
+        np.testing.assert_allclose(drawn, expected, atol=1e-3)  # 3 decimals in the drawing
+    # with --max_area the refined mesh has no triangle larger than asked
+    part = rig["parts"][0]
+    v = np.array(part["shapes"]["rest"]["vertices"])[np.array(part["triangles"])]  # (T, 3, 2)
+    e1, e2 = v[:, 1] - v[:, 0], v[:, 2] - v[:, 0]
+    areas = (e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]) / 2
+    assert areas.min() > 0 and areas.max() <= 500 * (1 + 1e-9)
+
+
+@needs_build
+def test_positions_given_on_layers_are_kept_and_rebuilding_replaces_our_layers(tmp_path):
+    first = _build()
+    (tmp_path / "first.svg").write_bytes(first)
+    text = (tmp_path / "first.svg").read_text(encoding="utf-8")
+    text = text.replace('nwaymorph:position="1,0"', 'nwaymorph:position="0,2"')
+    (tmp_path / "moved.svg").write_text(text, encoding="utf-8")
+    second = _build("--reference=lean", document=tmp_path / "moved.svg")
+    rig = embedded_rig(second)
+    assert {p["id"]: p["position"] for p in rig["poses"]} == {"rest": [0, 0], "lean": [0, 2]}
+    assert rig["parts"][0]["correspondence"]["reference_pose"] == "lean"
+    roles = [g.get(f"{{{NS}}}role") for g in layers(second).values()]
+    assert roles.count("triangulation") == 1 and roles.count("pose-space") == 1
+    space = layers(second)["Pose space"]
+    assert sorted((float(c.get("cx")), float(c.get("cy"))) for c in space.iter("{*}circle")) == [(0, 0), (0, 2)]
+
+
+@needs_build
+def test_the_commands_error_reaches_the_user_in_one_line(tmp_path):
+    doc = tmp_path / "open.svg"
+    doc.write_text('<svg xmlns="http://www.w3.org/2000/svg" xmlns:inkscape="http://www.inkscape.org/namespaces/'
+                   'inkscape"><g inkscape:groupmode="layer" id="l1" inkscape:label="only">'
+                   '<path id="p" d="M 0,0 L 10,0 L 10,10"/></g></svg>', encoding="utf-8")
+    assert_aborts(nwaymorph_build.NwaymorphBuild, doc, says="only")
+
+
+def test_a_document_without_layers_is_refused_before_running_anything(tmp_path):
+    doc = tmp_path / "flat.svg"
+    doc.write_text('<svg xmlns="http://www.w3.org/2000/svg"><path d="M0,0 L9,0 L9,9 Z"/></svg>', encoding="utf-8")
+    assert_aborts(nwaymorph_build.NwaymorphBuild, doc, says="no visible top-level layer")

@@ -1,0 +1,142 @@
+"""The extension as Debian's Inkscape 1.2 runs it, and the results opened and saved by that Inkscape.
+
+Inkscape runs an extension as ``python3 SCRIPT --param=value ... --id=ID INPUT.svg`` in the
+extension's folder, with its own extension folder (and so its own inkex, 1.2.x on Debian 12) on
+PYTHONPATH, and reads the new document from standard output. Inkscape 1.2 cannot run effects
+from its command line without a window (`--actions` does not know extension ids there), so the
+tests run the installed scripts exactly that way, then let the real `inkscape` open the result,
+save it as Inkscape SVG and render it, and check the saved file with `nwaymorph validate`.
+Needs the Debian packages inkscape, python3-lxml, python3-numpy, python3-cssselect.
+"""
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from PIL import Image
+
+from ._ext import NS, ROOT, SVG_DATA, embedded_rig, layers, nwaymorph_bin
+
+SYSTEM_PYTHON = "/usr/bin/python3"  # the python3 Debian's inkscape package depends on
+
+
+def _inkscape():
+    found = shutil.which("inkscape")
+    assert found, "inkscape is needed: apt-get install --no-install-recommends inkscape"
+    return found
+
+
+@pytest.fixture(scope="module")
+def rig_env(tmp_path_factory):
+    """A private Inkscape profile with the extension installed by `nwaymorph inkscape install`."""
+    base = tmp_path_factory.mktemp("inkscape")
+    profile = base / "profile"
+    done = subprocess.run([nwaymorph_bin(), "inkscape", "install", "--dir", str(profile / "extensions")],
+                          capture_output=True, text=True, check=True)
+    assert str(profile / "extensions" / "nwaymorph") in done.stdout
+    data = subprocess.run([_inkscape(), "--system-data-directory"], capture_output=True, text=True, check=True)
+    env = {
+        # no nwaymorph on PATH: the extension must use what the install recorded
+        "PATH": "/usr/bin:/bin",
+        "HOME": str(base),
+        "INKSCAPE_PROFILE_DIR": str(profile),
+        "XDG_CACHE_HOME": str(base / "cache"),
+        "PYTHONPATH": str(Path(data.stdout.strip()) / "extensions"),
+        "LANG": "C.UTF-8",
+    }
+    return {"dir": profile / "extensions" / "nwaymorph", "env": env, "tmp": base}
+
+
+def run_like_inkscape(rig_env, script, document, *params):
+    """Run an installed script as Inkscape 1.2 does; returns its standard output (bytes)."""
+    done = subprocess.run([SYSTEM_PYTHON, script, *params, str(document)], cwd=rig_env["dir"], env=rig_env["env"],
+                          capture_output=True, timeout=300)
+    assert done.returncode == 0, done.stderr.decode()
+    assert done.stderr.strip() == b"", done.stderr.decode()
+    return done.stdout
+
+
+def resave_with_inkscape(rig_env, document, name):
+    """Open ``document`` in the real Inkscape, save it as Inkscape SVG and as PNG; returns both paths."""
+    svg, png = rig_env["tmp"] / f"{name}.svg", rig_env["tmp"] / f"{name}.png"
+    for target in (svg, png):
+        done = subprocess.run([_inkscape(), str(document), f"--export-filename={target}"], env=rig_env["env"],
+                              capture_output=True, timeout=300)
+        assert done.returncode == 0 and target.is_file(), done.stderr.decode()
+    return svg, png
+
+
+def validate_cli(path):
+    done = subprocess.run([nwaymorph_bin(), "validate", str(path)], capture_output=True, text=True)
+    assert done.returncode == 0, done.stdout + done.stderr
+    return done.stdout
+
+
+def test_it_is_debians_inkex_12(rig_env):
+    done = subprocess.run([SYSTEM_PYTHON, "-c", "import inkex; print(inkex.__version__, inkex.__file__)"],
+                          env=rig_env["env"], capture_output=True, text=True, check=True)
+    version, where = done.stdout.split()
+    assert version.startswith("1.2") and where.startswith(rig_env["env"]["PYTHONPATH"])
+
+
+def test_effects_under_inkex_12_and_inkscape_resave(rig_env):
+    tmp = rig_env["tmp"]
+    positioned = tmp / "positioned.svg"
+    positioned.write_bytes(run_like_inkscape(rig_env, "nwaymorph_position.py", SVG_DATA / "rigged.svg",
+                                             "--u=0.5", "--v=1", "--id=lean-square"))
+    walked = tmp / "walked.svg"
+    walked.write_bytes(run_like_inkscape(rig_env, "nwaymorph_add_path.py", positioned,
+                                         "--path_id=", "--duration=1", "--fps=12", "--loop=false", "--id=walk"))
+    previewed = tmp / "previewed.svg"
+    previewed.write_bytes(run_like_inkscape(rig_env, "nwaymorph_preview.py", walked, "--u=0.25", "--v=0.5",
+                                            "--nwaymorph="))
+    saved, png = resave_with_inkscape(rig_env, previewed, "effects-resaved")
+    validate_cli(saved)
+    data = saved.read_bytes()
+    rig = embedded_rig(data)
+    assert [p["position"] for p in rig["poses"]] == [[0, 0], [0.5, 1]]
+    assert [p["id"] for p in rig["paths"]] == ["go", "walk"] and len(rig["paths"][1]["keys"]) == 13
+    assert layers(data)["lean"].get(f"{{{NS}}}position") == "0.5,1"
+    assert [g.get(f"{{{NS}}}role") for g in layers(data).values()].count("preview") == 1
+    assert Image.open(png).size == (150, 120)
+    lottie = run_like_inkscape(rig_env, "nwaymorph_lottie.py", saved, "--path_id=walk", "--nwaymorph=")
+    assert lottie.startswith(b'{"v":')
+    animated = run_like_inkscape(rig_env, "nwaymorph_svg_anim.py", saved, "--path_id=walk", "--nwaymorph=")
+    assert b"<animate" in animated
+
+
+def test_build_an_example_then_inkscape_saves_a_valid_rig(rig_env):
+    example = ROOT / "examples" / "wave" / "wave.svg"
+    built = rig_env["tmp"] / "wave-built.svg"
+    built.write_bytes(run_like_inkscape(rig_env, "nwaymorph_build.py", example, "--reference=", "--tolerance=1.0",
+                                        "--max_area=0.0", "--draw_mesh=true", "--draw_pose_space=true",
+                                        "--nwaymorph="))
+    validate_cli(built)
+    saved, png = resave_with_inkscape(rig_env, built, "wave-resaved")
+    assert "0 errors" in validate_cli(saved)
+    rig = embedded_rig(saved.read_bytes())
+    found = layers(saved.read_bytes())
+    assert [p.get("source", {}).get("layer") for p in rig["poses"]] == \
+        [g.get("id") for g in found.values() if g.get(f"{{{NS}}}role") is None]
+    mesh = found["N-way triangulation"]
+    assert mesh.get("{http://sodipodi.sourceforge.net/DTD/sodipodi-0.dtd}insensitive") == "true"
+    drawn = sum(p.get("d").count("Z") for p in mesh.iter("{*}path"))
+    assert drawn == len(rig["poses"]) * sum(len(part["triangles"]) for part in rig["parts"])
+    assert Image.open(png).size == (512, 512)
+
+
+def test_a_build_failure_is_one_line_in_inkscape(rig_env):
+    broken = rig_env["tmp"] / "open-path.svg"
+    broken.write_text(
+        '<svg xmlns="http://www.w3.org/2000/svg" xmlns:inkscape="http://www.inkscape.org/namespaces/inkscape">'
+        '<g inkscape:groupmode="layer" id="l1" inkscape:label="only"><path id="p" d="M 0,0 L 10,0 L 10,10"/></g>'
+        "</svg>", encoding="utf-8")
+    done = subprocess.run([SYSTEM_PYTHON, "nwaymorph_build.py", str(broken)], cwd=rig_env["dir"], env=rig_env["env"],
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode != 0 and done.stdout == ""
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in done.stderr, done.stderr
+    assert "only" in lines[0]  # the command's own message names the layer
