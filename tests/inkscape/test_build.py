@@ -13,17 +13,11 @@ import pytest
 from inkex.tester import ComparisonMixin, TestCase
 from inkex.tester.filters import Compare, CompareNumericFuzzy
 
-from nwaymorph_fmt.cli import COMMANDS
-
-from ._ext import DATA, NS, SVG_DATA, assert_aborts, embedded_rig, layers, path_points, run_extension, validate_svg
+from ._ext import (
+    NS, SVG_DATA, DataDirMixin, assert_aborts, embedded_rig, layers, needs_build, path_points, run_extension, validate_svg,
+)
 
 import nwaymorph_build  # noqa: E402  (found through _ext's sys.path entry)
-
-# `nwaymorph build` is written on its own branch; until it is on main these tests are expected
-# to fail (strict: they must start passing the moment the command exists)
-needs_build = pytest.mark.xfail("build" not in COMMANDS, reason="`nwaymorph build` is not on main yet",
-                                strict=True, raises=(AssertionError, SystemExit, OSError))
-
 
 class WithoutMappingOutput(Compare):
     """Replace the rig JSON and the mesh path data (the mapping's output) with placeholders."""
@@ -35,7 +29,7 @@ class WithoutMappingOutput(Compare):
 
 
 @needs_build
-class BuildGolden(ComparisonMixin, TestCase):
+class BuildGolden(DataDirMixin, ComparisonMixin, TestCase):
     effect_class = nwaymorph_build.NwaymorphBuild
     compare_file = "svg/poses.svg"
     compare_filters = [WithoutMappingOutput(), CompareNumericFuzzy()]
@@ -43,14 +37,6 @@ class BuildGolden(ComparisonMixin, TestCase):
         (): "build__defaults.svg",
         ("--reference=lean", "--draw_pose_space=false"): "build__reference_lean_no_map.svg",
     }
-
-    @classmethod
-    def datadir(cls):
-        return str(DATA)
-
-    @classmethod
-    def data_file(cls, filename, *parts, check_exists=True):
-        return super().data_file(filename, *parts, check_exists=check_exists and filename != "refs")
 
 
 def _build(*args, document=SVG_DATA / "poses.svg"):

@@ -10,25 +10,13 @@ import pytest
 from inkex.tester import ComparisonMixin, TestCase
 from inkex.tester.filters import CompareNumericFuzzy
 
-from ._ext import DATA, NS, embedded_rig, layers, validate_svg
+from ._ext import NS, DataDirMixin, embedded_rig, layers, validate_svg
 
 import nwaymorph_add_path  # noqa: E402  (found through _ext's sys.path entry)
 import nwaymorph_position  # noqa: E402
 
 
-class _Data:
-    """Test data in tests/inkscape/data; references may be missing while being (re)generated."""
-
-    @classmethod
-    def datadir(cls):
-        return str(DATA)
-
-    @classmethod
-    def data_file(cls, filename, *parts, check_exists=True):
-        return super().data_file(filename, *parts, check_exists=check_exists and filename != "refs")
-
-
-class PositionGolden(_Data, ComparisonMixin, TestCase):
+class PositionGolden(DataDirMixin, ComparisonMixin, TestCase):
     effect_class = nwaymorph_position.NwaymorphPosition
     compare_file = "svg/rigged.svg"
     compare_filters = [CompareNumericFuzzy()]
@@ -38,7 +26,7 @@ class PositionGolden(_Data, ComparisonMixin, TestCase):
     }
 
 
-class AddPathGolden(_Data, ComparisonMixin, TestCase):
+class AddPathGolden(DataDirMixin, ComparisonMixin, TestCase):
     effect_class = nwaymorph_add_path.NwaymorphAddPath
     compare_file = "svg/rigged.svg"
     compare_filters = [CompareNumericFuzzy()]
@@ -48,7 +36,7 @@ class AddPathGolden(_Data, ComparisonMixin, TestCase):
     }
 
 
-class PositionChecks(_Data, TestCase):
+class PositionChecks(DataDirMixin, TestCase):
     effect_class = nwaymorph_position.NwaymorphPosition
 
     def test_layer_attribute_and_rig_agree_and_validate(self):
@@ -67,7 +55,7 @@ class PositionChecks(_Data, TestCase):
         assert space.find("{*}path").get("id") == "walk"  # the user's path survives the redraw
 
 
-class AddPathChecks(_Data, TestCase):
+class AddPathChecks(DataDirMixin, TestCase):
     effect_class = nwaymorph_add_path.NwaymorphAddPath
 
     def test_keys_at_constant_speed_along_the_curve(self):
