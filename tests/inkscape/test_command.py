@@ -53,6 +53,23 @@ def test_a_crash_is_reduced_to_its_last_error_line():
         nwc.run_nwaymorph([sys.executable, "-c", code])
 
 
+def test_notes_are_not_the_error():
+    code = ("import sys; sys.stderr.write('nwaymorph build: note: hidden layer x skipped\\n"
+            "nwaymorph build: a.svg:3: layer y has no closed shapes\\n'); sys.exit(2)")
+    with pytest.raises(inkex.AbortExtension, match="^nwaymorph build: a.svg:3: layer y has no closed shapes$"):
+        nwc.run_nwaymorph([sys.executable, "-c", code])
+
+
+def test_a_listed_problem_is_kept_with_the_summary():
+    code = ("import sys; sys.stderr.write('nwaymorph build: /parts/0: INVERTED_TRIANGLE triangle 3\\n"
+            "nwaymorph build: /parts/0: INVERTED_TRIANGLE triangle 4\\n"
+            "nwaymorph build: the built rig does not validate; nothing written\\n'); sys.exit(1)")
+    with pytest.raises(inkex.AbortExtension) as err:
+        nwc.run_nwaymorph([sys.executable, "-c", code])
+    assert str(err.value) == ("nwaymorph build: the built rig does not validate; nothing written "
+                              "(first problem: /parts/0: INVERTED_TRIANGLE triangle 3)")
+
+
 def test_a_silent_failure_names_the_exit_status():
     with pytest.raises(inkex.AbortExtension, match="failed with exit status 3"):
         nwc.run_nwaymorph([sys.executable, "-c", "raise SystemExit(3)"])

@@ -101,14 +101,26 @@ def find_command(option="", here=None):
                                "or give its path in 'nwaymorph command' in the extension's dialog")
 
 
+_NOTE = re.compile(r"^nwaymorph [\w-]+: note: ")
+_PREFIX = re.compile(r"^nwaymorph [\w-]+: ")
+
+
 def _one_line(stderr, status, what):
-    lines = [ln.strip() for ln in (stderr or "").splitlines() if ln.strip()]
-    errors = [ln for ln in lines if "error" in ln.lower()]
-    if errors:
-        return errors[-1]
-    if lines:
-        return lines[-1]
-    return f"{what} failed with exit status {status}"
+    """The command's error as one line: its last line that is not a note.
+
+    nwaymorph prints notes as ``nwaymorph CMD: note: ...`` and its error last (a crash ends with
+    the exception line); when earlier lines of the same command list problems (a built rig that
+    does not validate), the first of them is appended.
+    """
+    lines = [ln.strip() for ln in (stderr or "").splitlines() if ln.strip() and not _NOTE.match(ln.strip())]
+    if not lines:
+        return f"{what} failed with exit status {status}"
+    last = lines[-1]
+    prefix = _PREFIX.match(last)
+    earlier = [ln for ln in lines[:-1] if prefix and ln.startswith(prefix.group(0))]
+    if earlier:
+        return f"{last} (first problem: {earlier[0][prefix.end():]})"
+    return last
 
 
 def run_nwaymorph(command, *args, timeout=TIMEOUT, cwd=None):
