@@ -141,3 +141,11 @@ def test_locator_on_a_single_triangle_and_square():
     assert tri.tolist() == [0, 1, 0] or tri.tolist() == [0, 1, 1]
     assert np.allclose(bary.sum(1), 1)
     assert np.allclose(np.einsum("mk,mkd->md", bary, pts[loc.triangles[tri]]), [[0.9, 0.1], [0.1, 0.9], [1, 1]])
+
+
+def test_single_point_fast_path_matches_the_vectorised_lookup():
+    f = BiharmonicWeights(POSES, DOMAIN, 500)
+    q = QUERIES[:300]
+    batch = f(q)
+    singles = np.concatenate([f(q[k:k + 1]) for k in range(len(q))])
+    assert np.max(np.abs(batch - singles)) < 1e-12

@@ -24,8 +24,10 @@ __all__ = ["Interpolator", "PartInterpolator", "MODES"]
 
 MODES = ("rigid", "linear")
 
-# frames per multi-right-hand-side solve: bounds the (4, T, F) target arrays to ~64 MB
-_BATCH_ELEMENTS = 2_000_000
+# frames per multi-right-hand-side solve: keeps each (T, F) work array near 2 MB. The blend
+# and R(α)S steps are memory-bound; measured, larger chunks fall out of cache and get slower
+# per frame than single frames at 100k triangles
+_BATCH_ELEMENTS = 1_000_000
 
 
 class PartInterpolator:

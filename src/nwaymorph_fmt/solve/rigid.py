@@ -155,16 +155,12 @@ class RigidSolver:
 
     def _finish(self, g, centroids, single):
         F = g.shape[1] // 2
-        sol = self._factor.solve(self._rhs_op @ g)  # (V-1, 2F)
-        V = self.vertex_count
-        out = np.empty((F, V, 2))
-        out[:, 0] = 0.0
-        out[:, 1:, 0] = sol[:, :F].T
-        out[:, 1:, 1] = sol[:, F:].T
-        m = self.centroid_weights
-        shift = np.asarray(centroids, dtype=np.float64).reshape(F, 2)
-        shift = shift - np.stack([sol[:, :F].T @ m[1:], sol[:, F:].T @ m[1:]], axis=-1)
-        out += shift[:, None, :]
+        sol = self._factor.solve(self._rhs_op @ g)  # (V-1, 2F): columns [x frames | y frames]
+        # translation: vertex 0 sits at the origin, so the centroid is m[1:] @ sol
+        shift = np.asarray(centroids, dtype=np.float64).reshape(F, 2) - (self.centroid_weights[1:] @ sol).reshape(2, F).T
+        out = np.empty((F, self.vertex_count, 2))
+        out[:, 0] = shift
+        np.add(sol.reshape(-1, 2, F).transpose(2, 0, 1), shift[:, None, :], out=out[:, 1:])
         return out[0] if single else out
 
 

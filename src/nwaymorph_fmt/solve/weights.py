@@ -31,7 +31,7 @@ from .operators import check_positive_areas, gradient_operator, triangle_adjacen
 
 __all__ = [
     "BiharmonicWeights", "ThinPlateSplineWeights", "BarycentricWeights", "TriangleLocator",
-    "make_weight_function", "tessellate_domain", "sanitize_points",
+    "make_weight_function", "tessellate_domain", "sanitize_points", "biharmonic_matrix",
 ]
 
 
@@ -137,6 +137,36 @@ def tessellate_domain(positions, lo, hi, vertex_count):
     return verts, tris
 
 
+def biharmonic_matrix(points, triangles, epsilon):
+    """The quadratic form of the paper's weight energy for one weight column.
+
+    ``w^T Q w = Σ_{edge-adjacent j,k} ‖∇_j w − ∇_k w‖² + ε Σ_i ‖∇_i w‖²`` for piecewise-linear
+    ``w`` on the mesh (each of the N weight columns has the same form).
+
+    Parameters
+    ----------
+    points : (V, 2) float ndarray
+    triangles : (T, 3) int ndarray
+    epsilon : float
+
+    Returns
+    -------
+    (V, V) scipy.sparse.csc_matrix
+        Symmetric positive semi-definite; constants are in its null space.
+    """
+    T = len(triangles)
+    G = gradient_operator(points, triangles)  # (2T, V): rows d/dx then d/dy
+    pairs = triangle_adjacency(triangles)
+    P = len(pairs)
+    rows = np.arange(P)
+    # S: (P, T) difference of the two triangles of each pair; D = gradient jumps, x and y rows
+    S = sp.csr_matrix((np.concatenate([np.ones(P), -np.ones(P)]),
+                       (np.concatenate([rows, rows]), np.concatenate([pairs[:, 0], pairs[:, 1]]))),
+                      shape=(P, T))
+    D = sp.vstack([S @ G[:T], S @ G[T:]])
+    return (D.T @ D + epsilon * (G.T @ G)).tocsc()
+
+
 class TriangleLocator:
     """Vectorised point location and barycentric coordinates on a triangle mesh.
 
@@ -182,11 +212,41 @@ class TriangleLocator:
         a = tri_pts[:, 0]
         E = np.stack([tri_pts[:, 1] - a, tri_pts[:, 2] - a], axis=-1)
         self._origin = a
-        self._inv = np.linalg.inv(E)
+        self._inv_flat = np.linalg.inv(E).reshape(-1, 4)
+        self._inv_cell = 1.0 / self.cell
+        # plain-Python copies for the single-point path (pose-space meshes are small)
+        self._py = None
 
     def _cell_index(self, xy):
         idx = np.floor((xy - self.lo) / self.cell).astype(np.int64)
         return np.clip(idx, 0, self.shape - 1)
+
+    def locate_one(self, u, v):
+        """:meth:`locate` for one point with Python floats (an interactive drag: no array
+        overhead). Returns ``(triangle, (b0, b1, b2))``."""
+        if self._py is None:
+            self._py = (self.table.tolist(), self._inv_flat.tolist(), self._origin.tolist(),
+                        float(self.lo[0]), float(self.lo[1]), float(self.hi[0]), float(self.hi[1]),
+                        float(self._inv_cell[0]), float(self._inv_cell[1]), int(self.shape[0]), int(self.shape[1]))
+        table, inv, origin, x0, y0, x1, y1, ix, iy, nx, ny = self._py
+        u = min(max(u, x0), x1)
+        v = min(max(v, y0), y1)
+        i = min(int((u - x0) * ix), nx - 1)
+        j = min(int((v - y0) * iy), ny - 1)
+        best, best_score, best_st = -1, -np.inf, (0.0, 0.0)
+        for t in table[i * ny + j]:
+            if t < 0:
+                break
+            a, b, c, d = inv[t]
+            dx, dy = u - origin[t][0], v - origin[t][1]
+            s_, t_ = a * dx + b * dy, c * dx + d * dy
+            score = min(s_, t_, 1.0 - s_ - t_)
+            if score > best_score:
+                best, best_score, best_st = t, score, (s_, t_)
+        s_, t_ = max(best_st[0], 0.0), max(best_st[1], 0.0)
+        r = max(1.0 - best_st[0] - best_st[1], 0.0)
+        total = r + s_ + t_
+        return best, (r / total, s_ / total, t_ / total)
 
     def clamp(self, q) -> np.ndarray:
         """Clamp query points (M, 2) into the mesh's bounding rectangle."""
@@ -205,20 +265,24 @@ class TriangleLocator:
         bary : (M, 3) float ndarray
             Non-negative up to rounding, summing to 1.
         """
-        q = self.clamp(q)
-        ij = self._cell_index(q)
-        cand = self.table[ij[:, 0] * self.shape[1] + ij[:, 1]]  # (M, K)
-        valid = cand >= 0
-        c = np.where(valid, cand, 0)
-        d = q[:, None, :] - self._origin[c]  # (M, K, 2)
-        st = np.einsum("mkij,mkj->mki", self._inv[c], d)
-        b = np.concatenate([1.0 - st.sum(axis=-1, keepdims=True), st], axis=-1)  # (M, K, 3)
-        score = np.where(valid, b.min(axis=-1), -np.inf)
-        best = np.argmax(score, axis=1)
+        q = np.minimum(np.maximum(q, self.lo), self.hi)
+        ij = np.minimum(((q - self.lo) * self._inv_cell).astype(np.int64), self.shape - 1)
+        cand = self.table[ij[:, 0] * self.shape[1] + ij[:, 1]]  # (M, K), -1 = empty slot
+        # barycentrics (1 - s - t, s, t) against every candidate, written out (einsum is slow
+        # for the small arrays of interactive single-point queries)
+        inv = self._inv_flat[cand]  # (M, K, 4); row -1 of the padded table is never selected
+        dx = q[:, None, 0] - self._origin[cand, 0]
+        dy = q[:, None, 1] - self._origin[cand, 1]
+        s_ = inv[..., 0] * dx + inv[..., 1] * dy
+        t_ = inv[..., 2] * dx + inv[..., 3] * dy
+        score = np.minimum(np.minimum(s_, t_), 1.0 - s_ - t_)
+        score[cand < 0] = -np.inf
+        best = score.argmax(axis=1)
         rows = np.arange(len(q))
-        bary = np.clip(b[rows, best], 0.0, None)
+        s_, t_ = s_[rows, best], t_[rows, best]
+        bary = np.maximum(np.stack([1.0 - s_ - t_, s_, t_], axis=1), 0.0)
         bary /= bary.sum(axis=1, keepdims=True)
-        return c[rows, best], bary
+        return cand[rows, best], bary
 
 
 class BiharmonicWeights:
@@ -271,28 +335,19 @@ class BiharmonicWeights:
         check_positive_areas(self.mesh_points, self.mesh_triangles, what="pose-space mesh")
         self.vertex_weights = self._solve(float(epsilon))
         self.locator = TriangleLocator(self.mesh_points, self.mesh_triangles)
+        self._corners = self.mesh_triangles.tolist()
         self.domain = (lo, hi)
 
     def _solve(self, epsilon):
-        pts, tri = self.mesh_points, self.mesh_triangles
-        V, T, N = len(pts), len(tri), self.pose_count
-        G = gradient_operator(pts, tri)  # (2T, V): rows dx then dy
-        pairs = triangle_adjacency(tri)
-        # Jacobian differences across each interior edge, x and y components
-        P = len(pairs)
-        rows = np.arange(P)
-        S = sp.csr_matrix((np.concatenate([np.ones(P), -np.ones(P)]),
-                           (np.concatenate([rows, rows]), np.concatenate([pairs[:, 0], pairs[:, 1]]))),
-                          shape=(P, T))
-        D = sp.vstack([S @ G[:T], S @ G[T:]])
-        Q = (D.T @ D + epsilon * (G.T @ G)).tocsc()
+        V, N = len(self.mesh_points), self.pose_count
+        Q = biharmonic_matrix(self.mesh_points, self.mesh_triangles, epsilon)
         fixed = np.arange(N)  # tessellate_domain puts the pose points first
         free = np.arange(N, V)
         W = np.zeros((V, N))
         W[fixed, np.arange(N)] = 1.0
-        Q_ff = Q[free][:, free]
-        rhs = -(Q[free][:, fixed] @ np.eye(N))
-        W[free] = SpdFactor(Q_ff, what="pose-space weights").solve(rhs).reshape(len(free), N)
+        Q_f = Q[free]
+        rhs = -(Q_f[:, fixed] @ np.eye(N))  # the known one-hot rows moved to the right-hand side
+        W[free] = SpdFactor(Q_f[:, free], what="pose-space weights").solve(rhs).reshape(len(free), N)
         return W
 
     def __call__(self, points) -> np.ndarray:
@@ -307,9 +362,14 @@ class BiharmonicWeights:
         -------
         (M, N) float ndarray
         """
+        if len(points) == 1:
+            t, (b0, b1, b2) = self.locator.locate_one(float(points[0, 0]), float(points[0, 1]))
+            i0, i1, i2 = self._corners[t]
+            W = self.vertex_weights
+            return (b0 * W[i0] + b1 * W[i1] + b2 * W[i2])[None, :]
         tri, bary = self.locator.locate(points)
-        corners = self.mesh_triangles[tri]  # (M, 3)
-        return np.einsum("mk,mkn->mn", bary, self.vertex_weights[corners])
+        Wc = self.vertex_weights[self.mesh_triangles[tri]]  # (M, 3, N)
+        return bary[:, 0, None] * Wc[:, 0] + bary[:, 1, None] * Wc[:, 1] + bary[:, 2, None] * Wc[:, 2]
 
 
 # ---------------------------------------------------------------------------------------------
