@@ -61,4 +61,12 @@ def machine():
     import scipy
 
     return {"python": platform.python_version(), "numpy": np.__version__, "scipy": scipy.__version__,
-            "cpu_count": os.cpu_count(), "threads": os.environ.get("OPENBLAS_NUM_THREADS")}
+            "cpu_count": os.cpu_count(), "threads": os.environ.get("OPENBLAS_NUM_THREADS"),
+            # the machine is shared: a load above the core count means the medians are inflated
+            "load_average_1min": round(os.getloadavg()[0], 2), "sparse_backend": _backend()}
+
+
+def _backend():
+    from nwaymorph_fmt.solve.factor import available_backends
+
+    return available_backends()[0]

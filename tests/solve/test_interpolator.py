@@ -291,3 +291,13 @@ def test_one_and_two_and_collinear_poses():
     for k, pid in enumerate("abc"):
         assert np.allclose(interp.frame((k, k)).parts["body"].vertices, line.parts[0].shapes[pid].vertices,
                            atol=1e-8)
+
+
+def test_disconnected_part_is_refused():
+    v, t = strip(5, 1)
+    v2 = np.concatenate([v, v + [20.0, 0.0]])
+    t2 = np.concatenate([t, t + len(v)])
+    rig = rig_from_meshes(t2, {"a": v2, "b": v2 * 1.1}, {"a": (0, 0), "b": (1, 0)})
+    with pytest.raises(DegenerateGeometryError) as info:
+        Interpolator(rig)
+    assert info.value.pointer == "/parts/0/shapes/a" and "connected" in str(info.value)

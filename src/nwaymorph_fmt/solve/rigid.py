@@ -83,17 +83,17 @@ class RigidSolver:
         W = sp.diags(np.concatenate([self.areas, self.areas]))
         GtW = (G.T @ W).tocsr()
         K = (GtW @ G).tocsc()
+        self._check_connected(K)
         # pin vertex 0: drop its row and column (SPD on a connected mesh)
         self._rhs_op = GtW[1:].tocsr()  # (V-1, 2T): gradient targets -> right-hand side
         self._factor = SpdFactor(K[1:, 1:], what="rigid interpolation system")
         m = np.zeros(V)
         np.add.at(m, tri.reshape(-1), np.repeat(self.areas / 3.0, 3))
         self.centroid_weights = m / m.sum()
-        self._check_connected(K)
 
     def _check_connected(self, K):
-        # an unconnected vertex (in no triangle) or a second component makes K_ff singular in
-        # exact arithmetic; SuperLU may not notice, so check the structure instead
+        # an unconnected vertex (in no triangle) or a second component makes K_ff singular;
+        # say so plainly instead of letting the factorisation fail
         from scipy.sparse.csgraph import connected_components
 
         n, _ = connected_components(K, directed=False)
