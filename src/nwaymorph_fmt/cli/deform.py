@@ -66,8 +66,8 @@ def _handle_list(items, source, pointer):
     return out
 
 
-def read_handles(path, part_ids) -> dict[str, dict[int, tuple[float, float]]]:
-    """Parse a handles file into ``{part_id: {vertex: (x, y)}}``.
+def read_handles(path, part_ids) -> dict[str, tuple[dict[int, tuple[float, float]], str]]:
+    """Parse a handles file into ``{part_id: ({vertex: (x, y)}, json_pointer)}``.
 
     Raises
     ------
@@ -93,7 +93,7 @@ def read_handles(path, part_ids) -> dict[str, dict[int, tuple[float, float]]]:
         if len(part_ids) != 1:
             raise MappingError(f"the rig has {len(part_ids)} parts: name them with \"parts\"",
                                source=str(path), pointer="/handles")
-        return {part_ids[0]: _handle_list(data["handles"], str(path), "/handles")}
+        return {part_ids[0]: (_handle_list(data["handles"], str(path), "/handles"), "/handles")}
     parts = data["parts"]
     if not isinstance(parts, dict) or not parts:
         raise MappingError('"parts" must map part ids to handle lists', source=str(path), pointer="/parts")
@@ -101,7 +101,7 @@ def read_handles(path, part_ids) -> dict[str, dict[int, tuple[float, float]]]:
     for pid, items in parts.items():
         if pid not in part_ids:
             raise MappingError(f"the rig has no part {pid!r}", source=str(path), pointer=f"/parts/{pid}")
-        out[pid] = _handle_list(items, str(path), f"/parts/{pid}")
+        out[pid] = (_handle_list(items, str(path), f"/parts/{pid}"), f"/parts/{pid}")
     return out
 
 
@@ -110,7 +110,7 @@ def run(args) -> int:
     from ..errors import MappingError, NwaymorphError
     from ..mapping.arap import ArapDeformer
     from ..model import Deformation, Pose, Shape
-    from ..solve.weights import _sanitize_positions
+    from ..solve.weights import sanitize_positions
 
     rig = load(args.rig)
     if args.base not in rig.pose_ids:
@@ -120,26 +120,26 @@ def run(args) -> int:
         raise MappingError(f"the rig already has a pose {args.new_pose!r}", source=args.rig, pointer="/poses")
     handles = read_handles(args.handles, [p.id for p in rig.parts])
     try:
-        _sanitize_positions(np.concatenate([rig.positions, [args.at]]))
+        sanitize_positions(np.concatenate([rig.positions, [args.at]]))
     except NwaymorphError as err:
         raise NwaymorphError(f"--at {args.at[0]:g},{args.at[1]:g}: {err.message}", source=args.rig,
                              pointer=err.pointer) from None
-    for k, part in enumerate(rig.parts):
+    for part in rig.parts:
         base = part.shapes[args.base]
         shape = Shape(base.vertices.copy(), style=copy.deepcopy(base.style), texture=copy.deepcopy(base.texture),
                       source=base.source)
         if part.id in handles:
-            h = handles[part.id]
+            h, pointer = handles[part.id]
             n = len(base.vertices)
             bad = [v for v in h if v >= n]
             if bad:
                 raise MappingError(f"part {part.id!r} has {n} vertices; handle vertex {bad[0]} does not exist",
-                                   source=args.handles)
+                                   source=args.handles, pointer=pointer)
             try:
                 idx = sorted(h)
                 shape.vertices = ArapDeformer(base.vertices, part.triangles, idx)([h[i] for i in idx])
             except NwaymorphError as err:
-                raise err.located(source=args.handles, pointer=f"/parts/{part.id}")
+                raise err.located(source=args.handles, pointer=pointer) from None
             part.correspondence.deformations[args.new_pose] = Deformation(base=args.base, handles=dict(h))
         part.shapes[args.new_pose] = shape
     rig.poses.append(Pose(id=args.new_pose, name=args.name or "", position=args.at))
@@ -152,7 +152,7 @@ def run(args) -> int:
         raise NwaymorphError(f"the deformed pose cannot be interpolated: {err.message}", source=args.handles,
                              pointer=err.pointer) from None
     save(rig, args.output)
-    moved = ", ".join(f"{pid}: {len(h)} handles" for pid, h in handles.items())
+    moved = ", ".join(f"{pid}: {len(h)} handles" for pid, (h, _) in handles.items())
     print(f"wrote {args.output}: pose {args.new_pose!r} at {args.at[0]:g},{args.at[1]:g} from {args.base!r} ({moved})")
     return 0
 

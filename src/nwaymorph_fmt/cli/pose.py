@@ -164,7 +164,7 @@ def run(args) -> int:
     try:
         frame = interpolator_from_args(rig, args).frame(args.at)
     except NwaymorphError as err:
-        raise err.located(source=args.rig)
+        raise err.located(source=args.rig) from None
     writer(rig, frame, args.output)
     w = ", ".join(f"{pid}={x:.3f}" for pid, x in zip(rig.pose_ids, frame.weights))
     print(f"wrote {args.output} (pose at {args.at[0]:g},{args.at[1]:g}: {w})", file=sys.stdout)

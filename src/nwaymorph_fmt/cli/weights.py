@@ -172,7 +172,7 @@ def run(args) -> int:
         f = make_weight_function(method, positions, domain=domain, tessellation=ps.tessellation,
                                  epsilon=ps.epsilon)
     except NwaymorphError as err:
-        raise err.located(source=args.rig)
+        raise err.located(source=args.rig) from None
     pad = 0.06 * (domain[1] - domain[0])
     view = (domain[0] - pad, domain[1] + pad)
     title = f"{method.replace('_', ' ')} weights, {len(positions)} poses"

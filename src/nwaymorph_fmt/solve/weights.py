@@ -31,7 +31,7 @@ from .operators import check_positive_areas, gradient_operator, triangle_adjacen
 
 __all__ = [
     "BiharmonicWeights", "ThinPlateSplineWeights", "BarycentricWeights", "TriangleLocator",
-    "make_weight_function", "tessellate_domain", "sanitize_points", "biharmonic_matrix",
+    "make_weight_function", "tessellate_domain", "sanitize_points", "sanitize_positions", "biharmonic_matrix",
 ]
 
 
@@ -39,7 +39,17 @@ __all__ = [
 # input checks
 
 
-def _sanitize_positions(positions, *, min_separation=1e-9) -> np.ndarray:
+def sanitize_positions(positions, *, min_separation=1e-9) -> np.ndarray:
+    """Pose positions as an (N, 2) float array, refusing non-finite and coincident points.
+
+    Raises
+    ------
+    SolverError
+        Wrong shape or no poses (pointer ``/poses``).
+    DegenerateGeometryError
+        A non-finite position, or two poses closer than ``min_separation`` times the layout's
+        extent (``elements`` = the two pose indices, pointer at the second one).
+    """
     p = np.asarray(positions, dtype=np.float64)
     if p.ndim != 2 or p.shape[1] != 2 or len(p) == 0:
         raise SolverError(f"pose positions must be an (N, 2) array with N >= 1, got shape {p.shape}",
@@ -315,7 +325,7 @@ class BiharmonicWeights:
     """
 
     def __init__(self, positions, domain, tessellation=1000, epsilon=1e-3):
-        p = _sanitize_positions(positions)
+        p = sanitize_positions(positions)
         lo, hi = (np.asarray(x, dtype=np.float64).reshape(2) for x in domain)
         if not (np.all(np.isfinite(lo)) and np.all(np.isfinite(hi)) and np.all(hi > lo)):
             raise SolverError(f"pose-space domain must have min < max, got {tuple(lo)} .. {tuple(hi)}",
@@ -394,7 +404,7 @@ class ThinPlateSplineWeights:
     def __init__(self, positions):
         from scipy.interpolate import RBFInterpolator
 
-        p = _sanitize_positions(positions)
+        p = sanitize_positions(positions)
         self.pose_count = N = len(p)
         self._line = _line_frame(p)
         if N == 1:
@@ -429,7 +439,7 @@ class BarycentricWeights:
     def __init__(self, positions):
         from scipy.spatial import Delaunay
 
-        p = _sanitize_positions(positions)
+        p = sanitize_positions(positions)
         self.pose_count = len(p)
         self.positions = p
         self._line = _line_frame(p)
