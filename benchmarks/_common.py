@@ -12,7 +12,7 @@ import time  # noqa: E402
 
 import numpy as np  # noqa: E402
 
-__all__ = ["disc_mesh", "deformed_poses", "median_time", "machine"]
+__all__ = ["disc_mesh", "deformed_poses", "median_time", "time_stats", "machine"]
 
 
 def disc_mesh(triangle_count):
@@ -45,8 +45,11 @@ def deformed_poses(v, n):
     return out
 
 
-def median_time(fn, repeat, warmup=2):
-    """Median wall time of ``fn()`` in seconds over ``repeat`` runs."""
+def time_stats(fn, repeat, warmup=2):
+    """(median, best) wall time of ``fn()`` in seconds over ``repeat`` runs.
+
+    The best run is the figure least disturbed by other jobs on a shared machine.
+    """
     for _ in range(warmup):
         fn()
     times = []
@@ -54,7 +57,12 @@ def median_time(fn, repeat, warmup=2):
         t0 = time.perf_counter()
         fn()
         times.append(time.perf_counter() - t0)
-    return float(np.median(times))
+    return float(np.median(times)), float(np.min(times))
+
+
+def median_time(fn, repeat, warmup=2):
+    """Median wall time of ``fn()`` in seconds over ``repeat`` runs."""
+    return time_stats(fn, repeat, warmup)[0]
 
 
 def machine():

@@ -1,6 +1,6 @@
 """Frames per second of N-way rigid interpolation, against a naive per-frame spsolve baseline.
 
-Prints JSON. Interpolation only (no pose-space weights, no styles): random Dirichlet weight
+Prints JSON: medians, and the best runs (``best_*``, least disturbed on a shared machine). Interpolation only (no pose-space weights, no styles): random Dirichlet weight
 vectors go into ``PartInterpolator.vertices``. Single frames call it once per frame; batches
 pass 64 weight vectors at once (one multi-right-hand-side solve). The naive baseline
 assembles the area-weighted system from scratch each frame and solves it with
@@ -21,7 +21,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from _common import deformed_poses, disc_mesh, machine, median_time
+from _common import deformed_poses, disc_mesh, machine, time_stats
 from nwaymorph_fmt.solve.interpolator import PartInterpolator
 from nwaymorph_fmt.solve.limits import shear_limited_weights
 from nwaymorph_fmt.solve.operators import gradient_operator, signed_areas
@@ -68,9 +68,9 @@ def run_case(T_target, N, rng, quick):
 
     big = len(t) > 50000
     reps = 5 if quick else (30 if big else 200)
-    t_single = median_time(single, reps)
-    t_batch = median_time(batch, max(3, reps // 10)) / BATCH
-    t_naive = median_time(lambda: naive_frame(part, poses[0], t, ws[0]), 3 if big or quick else 10, warmup=1)
+    t_single, b_single = time_stats(single, reps)
+    t_batch, b_batch = (x / BATCH for x in time_stats(batch, max(3, reps // 10)))
+    t_naive, b_naive = time_stats(lambda: naive_frame(part, poses[0], t, ws[0]), 3 if big or quick else 10, warmup=1)
     # correctness of the baseline against the prefactored path
     err = float(np.abs(naive_frame(part, poses[0], t, ws[3]) - part.vertices(ws[3], lim[3])).max())
     case = {
@@ -82,6 +82,8 @@ def run_case(T_target, N, rng, quick):
         "speedup_single_vs_naive": round(t_naive / t_single, 1),
         "speedup_batch_vs_naive": round(t_naive / t_batch, 1),
         "max_abs_diff_vs_naive": err,
+        "best_single_fps": round(1 / b_single, 1), "best_batch_fps": round(1 / b_batch, 1),
+        "best_naive_fps": round(1 / b_naive, 2), "best_speedup_single_vs_naive": round(b_naive / b_single, 1),
     }
     for size, fps in TARGETS.items():
         if N == 4 and abs(len(t) - size) < 0.3 * size:

@@ -93,13 +93,12 @@ class PartInterpolator:
             return out[0] if single else out
         T = self.angles.shape[0]
         step = max(1, _BATCH_ELEMENTS // (4 * T))
-        chunks = []
+        out = np.empty((len(w), self.solver.vertex_count, 2))
         for s in range(0, len(w), step):
             wc, wsc = w[s:s + step], ws[s:s + step]
             angles = self.angles @ wc.T  # (T, F)
             shears = (self.shears @ wsc.T).reshape(3, T, len(wc))
-            chunks.append(self.solver.solve_blend(angles, shears, wc @ self.centroids))
-        out = np.concatenate(chunks)
+            self.solver.solve_blend(angles, shears, wc @ self.centroids, out=out[s:s + step])
         return out[0] if single else out
 
 

@@ -126,7 +126,7 @@ class RigidSolver:
         g[:T, :F], g[T:, :F], g[:T, F:], g[T:, F:] = targets
         return self._finish(g, centroids, single)
 
-    def solve_blend(self, angles, shears, centroids) -> np.ndarray:
+    def solve_blend(self, angles, shears, centroids, out=None) -> np.ndarray:
         """Like :meth:`solve` with targets ``R(α) S`` built in place (the per-frame fast path).
 
         Parameters
@@ -135,6 +135,8 @@ class RigidSolver:
         shears : (3, T, F) float ndarray
             ``(S00, S01, S11)``.
         centroids : (F, 2) float ndarray
+        out : (F, V, 2) float ndarray, optional
+            Written in place (a slice of a larger batch, say) and returned.
 
         Returns
         -------
@@ -151,14 +153,15 @@ class RigidSolver:
         np.multiply(c, s01, out=g[T:, :F]); np.multiply(s, s11, out=tmp); g[T:, :F] -= tmp  # noqa: E702
         np.multiply(s, s00, out=g[:T, F:]); np.multiply(c, s01, out=tmp); g[:T, F:] += tmp  # noqa: E702
         np.multiply(s, s01, out=g[T:, F:]); np.multiply(c, s11, out=tmp); g[T:, F:] += tmp  # noqa: E702
-        return self._finish(g, centroids, False)
+        return self._finish(g, centroids, False, out)
 
-    def _finish(self, g, centroids, single):
+    def _finish(self, g, centroids, single, out=None):
         F = g.shape[1] // 2
         sol = self._factor.solve(self._rhs_op @ g)  # (V-1, 2F): columns [x frames | y frames]
         # translation: vertex 0 sits at the origin, so the centroid is m[1:] @ sol
         shift = np.asarray(centroids, dtype=np.float64).reshape(F, 2) - (self.centroid_weights[1:] @ sol).reshape(2, F).T
-        out = np.empty((F, self.vertex_count, 2))
+        if out is None:
+            out = np.empty((F, self.vertex_count, 2))
         out[:, 0] = shift
         np.add(sol.reshape(-1, 2, F).transpose(2, 0, 1), shift[:, None, :], out=out[:, 1:])
         return out[0] if single else out
