@@ -105,3 +105,24 @@ def test_bad_keys_are_located_errors():
         sample_path(Path("empty"))
     with pytest.raises(ExportError):
         sample_path(Path("p", keys=[PathKey(0, (0, 0)), PathKey(1, (1, 0))], interpolation="spline"))
+
+
+from hypothesis import given, settings, strategies as st  # noqa: E402
+
+_coord = st.floats(-100, 100, allow_nan=False)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.tuples(_coord, _coord), min_size=2, max_size=7),
+       st.lists(st.floats(0.05, 3.0), min_size=7, max_size=7),
+       st.sampled_from(["linear", "catmull_rom", "cubic_bezier"]))
+def test_keys_are_hit_and_catmull_rom_is_c1(points, gaps, interpolation):
+    p = np.array(points)
+    times = np.concatenate([[0.0], np.cumsum(gaps[: len(p) - 1])])
+    got = sample_keys(times, p, times, interpolation=interpolation, easings=["ease_in_out"] * len(p))
+    np.testing.assert_allclose(got, p, atol=1e-9)
+    if interpolation == "linear":
+        return
+    ctrl = segment_controls(p, interpolation)
+    # the control points around each interior key are mirror images (a C1 join in the segment parameter)
+    np.testing.assert_allclose(p[1:-1] - ctrl[:-1, 2], ctrl[1:, 1] - p[1:-1], atol=1e-9)

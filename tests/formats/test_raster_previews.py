@@ -106,3 +106,14 @@ def test_previews_are_deterministic_and_atomic(tmp_path, fmt, name):
     with pytest.raises(ExportError):
         exporter.write(bad, tmp_path / name)
     assert (tmp_path / name).read_bytes() == first and len(list(tmp_path.iterdir())) == 1
+
+
+def test_invisible_clip_exports_empty_frames(tmp_path):
+    clip = _clip(loop=False, textured=False)
+    for frame in clip.frames:
+        frame.parts["body"].style.opacity = 0.0
+    registry.get("exporters", "gif").write(clip, tmp_path / "e.gif")
+    assert all(not f[..., 3].any() for f in _frames_of(tmp_path / "e.gif")[0])
+    registry.get("exporters", "spritesheet").write(clip, tmp_path / "e.png")
+    doc = json.loads((tmp_path / "e.json").read_text())
+    assert all(f["frame"]["w"] == f["frame"]["h"] == 1 and f["trimmed"] for f in doc["frames"].values())
