@@ -166,3 +166,21 @@ def test_skirt_continues_the_boundary_triangles_affinely():
     outside = np.maximum.reduce([-pts[:, 0], pts[:, 0] - 4, -pts[:, 1], pts[:, 1] - 2])
     np.testing.assert_allclose(outside, 0.5)
     assert tris.max() == len(v) + len(pts) - 1
+
+
+def test_meshes_beyond_16_bit_indices_render_the_same(monkeypatch):
+    import nwaymorph_fmt.render.raster as raster
+
+    rig = grid_rig(cells=12, size=32.0, textured=True, bend=0.4)
+    frame = linear_blend_frame(rig, [0.4, 0.6])
+    indexed = render_frame(rig, frame, scale=2)
+    monkeypatch.setattr(raster, "_MAX_INDEXED_VERTICES", 10)  # force the unindexed path
+    np.testing.assert_array_equal(render_frame(rig, frame, scale=2), indexed)
+
+
+def test_uv_count_mismatch_is_located():
+    rig = grid_rig(textured=True)
+    rig.parts[0].shapes["bent"].texture.uv = rig.parts[0].shapes["bent"].texture.uv[:-1]
+    with pytest.raises(ExportError) as info:
+        Renderer(rig)
+    assert info.value.pointer == "/parts/0/shapes/bent/texture/uv"

@@ -107,7 +107,6 @@ class _Texture:
     pose: int
     shader: skia.Shader
     uv: np.ndarray  # (V, 2) texture pixel coordinates of the mesh vertices
-    texs: list  # skia.Point per (indexed or expanded) vertex
 
 
 @dataclass(slots=True)
@@ -186,7 +185,6 @@ class Renderer:
     def _plan(self, part):
         pindex = self.rig.parts.index(part)
         loops = part.boundary or (boundary_loops(part.triangles) if len(part.triangles) else [])
-        expand = part.vertex_count > _MAX_INDEXED_VERTICES
         textures = []
         sampling = skia.SamplingOptions(skia.FilterMode.kLinear, skia.MipmapMode.kLinear)
         for i, pose in enumerate(self.rig.poses):
@@ -194,12 +192,12 @@ class Renderer:
             if shape is None or shape.texture is None:
                 continue
             where = f"/parts/{pindex}/shapes/{pose.id}/texture"
+            if shape.texture.uv.shape != (part.vertex_count, 2):
+                raise ExportError(f"texture has {len(shape.texture.uv)} uv pairs for {part.vertex_count} vertices",
+                                  pointer=f"{where}/uv")
             img, sx, sy = self._image(shape.texture.image, where)
-            uv = shape.texture.uv * (sx, sy)
-            if expand:
-                uv = uv[part.triangles.reshape(-1)]
             shader = img.makeShader(skia.TileMode.kClamp, skia.TileMode.kClamp, sampling)
-            textures.append(_Texture(i, shader, shape.texture.uv * (sx, sy), _points(uv)))
+            textures.append(_Texture(i, shader, shape.texture.uv * (sx, sy)))
         loops = [np.asarray(l) for l in loops]
         edges = boundary_edges(part.triangles, loops) if textures else np.zeros((0, 3), np.int64)
         return _PartPlan(part.id, loops, part.triangles, textures, edges)
