@@ -187,3 +187,9 @@ def test_frame0_equals_nwaymorph_pose_png(rig_file, tmp_path):
     np.testing.assert_array_equal(_png(tmp_path / "s.png")[:, :64], pose)
     assert main([*base, "-o", str(tmp_path / "a.gif")]) == 0
     np.testing.assert_array_equal(_png(tmp_path / "a.gif")[..., 3] == 255, pose[..., 3] >= 128)
+
+
+def test_unknown_format_id_lists_the_exporters(rig_file, tmp_path, capsys):
+    assert _export(rig_file, tmp_path / "x.gif", "--format", "webm") == 2
+    err = capsys.readouterr().err
+    assert "no exporter named 'webm'" in err and "spritesheet" in err

@@ -86,7 +86,8 @@ def add_args(parser):
     parser.add_argument("rig", metavar="RIG", help="rig file (.json or .svg with an embedded rig)")
     parser.add_argument("--path", required=True, metavar="PATH_ID", help="id of the path to export")
     parser.add_argument("-o", "--output", required=True, metavar="OUT", help="output file (or folder for png-sequence)")
-    parser.add_argument("--format", choices=FORMATS, help="output format (default: from OUT's extension)")
+    parser.add_argument("--format", metavar="FORMAT",
+                        help=f"exporter id: {'|'.join(FORMATS)} or an installed plugin's (default: from OUT's name)")
     parser.add_argument("--fps", type=_positive(float), help="frames per second (default: the path's fps)")
     parser.add_argument("--size", type=parse_size, metavar="WxH", help="frame size in pixels; the canvas is fitted in")
     parser.add_argument("--scale", type=_positive(float), help="pixels per canvas unit (default 1, or fit to --size)")
