@@ -193,3 +193,18 @@ def test_unknown_format_id_lists_the_exporters(rig_file, tmp_path, capsys):
     assert _export(rig_file, tmp_path / "x.gif", "--format", "webm") == 2
     err = capsys.readouterr().err
     assert "no exporter named 'webm'" in err and "spritesheet" in err
+
+
+EXAMPLE_RIGS = sorted((Path(__file__).parents[2] / "examples").glob("**/*.json"))
+
+
+@pytest.mark.parametrize("rig_path", EXAMPLE_RIGS, ids=[p.parent.name for p in EXAMPLE_RIGS])
+def test_every_example_rig_exports_to_every_raster_format(rig_path, tmp_path):
+    rig = nwm.load(rig_path)
+    for path in rig.paths:
+        start = render_frame(rig, nwm.Interpolator(rig).frame(nwm.bake(rig, path.id, fps=4).points[0]), size=(64, 64))
+        for out in ("a.png", "a.gif", "a.apng", "seq/"):
+            argv = ["export", str(rig_path), "--path", path.id, "-o", f"{tmp_path}/{out}", "--size", "64x64", "--fps", "4"]
+            assert main(argv) == 0
+        np.testing.assert_array_equal(_png(tmp_path / "a.apng"), start)
+        np.testing.assert_array_equal(_png(tmp_path / "seq" / f"{path.id}_0000.png"), start)
