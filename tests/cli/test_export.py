@@ -208,3 +208,11 @@ def test_every_example_rig_exports_to_every_raster_format(rig_path, tmp_path):
             assert main(argv) == 0
         np.testing.assert_array_equal(_png(tmp_path / "a.apng"), start)
         np.testing.assert_array_equal(_png(tmp_path / "seq" / f"{path.id}_0000.png"), start)
+
+
+def test_solver_options_are_shared_with_pose(rig_file, tmp_path):
+    start = nwm.load(rig_file).paths[0].keys[0].point
+    at = f"{start[0]!r},{start[1]!r}"
+    assert main(["pose", str(rig_file), "--at", at, "--mode", "linear", "-o", str(tmp_path / "p.png")]) == 0
+    assert main(["export", str(rig_file), "--path", "sweep", "--mode", "linear", "-o", str(tmp_path / "a.apng")]) == 0
+    np.testing.assert_array_equal(_png(tmp_path / "a.apng"), _png(tmp_path / "p.png"))

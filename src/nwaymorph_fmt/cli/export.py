@@ -16,6 +16,8 @@ import argparse
 import json
 import sys
 
+from .pose import add_interpolation_args, interpolator_from_args
+
 __all__ = ["add_args", "run", "parse_size", "parse_color", "parse_option"]
 
 FORMATS = ("lottie", "svg", "spritesheet", "gif", "apng", "png-sequence")
@@ -98,6 +100,7 @@ def add_args(parser):
                         help="keyframe reduction tolerance in pixels, for exporters that reduce keyframes")
     parser.add_argument("-O", "--option", type=parse_option, action="append", default=[], metavar="NAME=VALUE",
                         help="exporter option (see docs/export.md), repeatable: -O padding=4 -O trim=false")
+    add_interpolation_args(parser)
     parser.add_argument("--json", action="store_true", help="print the export summary as JSON")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
 
@@ -132,7 +135,8 @@ def run(args) -> int:
     if not args.quiet and sys.stderr.isatty():
         progress = _ProgressBar(sys.stderr, exporter.id)
     summary = export(rig, args.path, args.output, format=exporter.id, fps=args.fps, options=dict(args.option),
-                     progress=progress, **{k: v for k, v in generic.items() if v is not None})
+                     progress=progress, interpolator=interpolator_from_args(rig, args),
+                     **{k: v for k, v in generic.items() if v is not None})
     for name in summary.get("ignored", []):
         print(f"nwaymorph export: note: --{name} does not apply to {exporter.id}", file=sys.stderr)
     if args.json:
