@@ -1,3 +1,5 @@
+// Parse a spritesheet JSON with PixiJS's own Spritesheet and print what it understood, as JSON:
+// for every texture its frame, orig, trim and anchor, and every animation's texture names.
 import fs from 'node:fs';
 globalThis.navigator = { userAgent: 'node' };
 const { Spritesheet, Texture, TextureSource } = await import('pixi.js');
@@ -5,13 +7,16 @@ const data = JSON.parse(fs.readFileSync(process.argv[2], 'utf8'));
 const source = new TextureSource({ width: data.meta.size.w, height: data.meta.size.h });
 const sheet = new Spritesheet(new Texture({ source }), data);
 sheet.parseSync();
-const names = Object.keys(sheet.textures);
-const t0 = sheet.textures[names[0]];
-console.log(JSON.stringify({
-  frames: names.length,
-  animation: sheet.animations[Object.keys(data.animations)[0]].length,
-  frame0: { x: t0.frame.x, y: t0.frame.y, w: t0.frame.width, h: t0.frame.height },
-  orig0: { w: t0.orig.width, h: t0.orig.height },
-  trim0: t0.trim ? { x: t0.trim.x, y: t0.trim.y, w: t0.trim.width, h: t0.trim.height } : null,
-  anchor0: t0.defaultAnchor ? { x: t0.defaultAnchor.x, y: t0.defaultAnchor.y } : null,
-}));
+const rect = (r) => (r ? { x: r.x, y: r.y, w: r.width, h: r.height } : null);
+const textures = {};
+for (const [name, t] of Object.entries(sheet.textures)) {
+  textures[name] = {
+    frame: rect(t.frame), orig: { w: t.orig.width, h: t.orig.height }, trim: rect(t.trim),
+    anchor: t.defaultAnchor ? { x: t.defaultAnchor.x, y: t.defaultAnchor.y } : null,
+  };
+}
+const animations = {};
+for (const [name, list] of Object.entries(sheet.animations)) {
+  animations[name] = list.map((t) => Object.keys(sheet.textures).find((k) => sheet.textures[k] === t));
+}
+console.log(JSON.stringify({ textures, animations }));
