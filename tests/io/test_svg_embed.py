@@ -65,7 +65,11 @@ def test_new_svg_shows_the_reference_pose_and_carries_the_rig(tmp_path, rig):
     nwm.save(rig, target)
     tree = etree.parse(str(target))
     paths = tree.findall(".//{http://www.w3.org/2000/svg}path")
-    assert len(paths) == 1 and paths[0].get("d").startswith("M 0 0 L 100 0")
+    assert len(paths) == 1
+    import re
+
+    numbers = [float(x) for x in re.findall(r"-?[0-9.]+", paths[0].get("d"))]
+    assert numbers == rig.parts[0].shapes["rest"].vertices[rig.parts[0].boundary[0]].ravel().tolist()
     assert nwm.load(target) == rig
 
 

@@ -17,6 +17,7 @@ from xml.sax.saxutils import quoteattr
 
 from ..errors import ExportError, NwaymorphError
 from ..io.atomic import write_text_atomic
+from ..io.svg_paint import outline_path_data, style_attributes
 from ..model.rig import boundary_loops
 
 __all__ = ["add_args", "run", "parse_point", "add_interpolation_args", "frame_svg", "WRITERS"]
@@ -62,28 +63,6 @@ def add_args(parser):
     add_interpolation_args(parser)
 
 
-def _color(c):
-    r, g, b, a = (min(1.0, max(0.0, float(x))) for x in c)
-    return f"#{round(r * 255):02x}{round(g * 255):02x}{round(b * 255):02x}", a
-
-
-def _style_attributes(style) -> dict:
-    attrs = {}
-    for kind, colour in (("fill", style.fill), ("stroke", style.stroke)):
-        if colour is None:
-            attrs[kind] = "none"
-            continue
-        attrs[kind], alpha = _color(colour)
-        if alpha < 1.0:
-            attrs[f"{kind}-opacity"] = f"{alpha:.4g}"
-    if style.stroke is not None:
-        attrs["stroke-width"] = f"{style.stroke_width:.4g}"
-        attrs["stroke-linejoin"] = "round"
-    if style.opacity < 1.0:
-        attrs["opacity"] = f"{style.opacity:.4g}"
-    return attrs
-
-
 def frame_svg(rig, frame) -> str:
     """SVG text of one interpolated frame.
 
@@ -107,11 +86,8 @@ def frame_svg(rig, frame) -> str:
     for part in rig.parts_in_draw_order():
         pf = frame.parts[part.id]
         loops = part.boundary or boundary_loops(part.triangles)
-        verts = pf.vertices
-        d = " ".join(
-            "M" + " L".join(f"{verts[i, 0]:.3f},{verts[i, 1]:.3f}" for i in loop.tolist()) + " Z"
-            for loop in loops)
-        attrs = {"id": f"part-{part.id}", "fill-rule": "evenodd", **_style_attributes(pf.style)}
+        d = outline_path_data(pf.vertices, loops)
+        attrs = {"id": f"part-{part.id}", "fill-rule": "evenodd", **style_attributes(pf.style)}
         attr_text = " ".join(f"{k}={quoteattr(v)}" for k, v in attrs.items())
         out.append(f'  <path {attr_text} d="{d}"/>')
     out.append("</svg>")

@@ -16,6 +16,7 @@ from .json_codec import dumps, rig_from_dict, rig_to_dict
 from .limits import DEFAULT_LIMITS, Limits
 from .read import parse_document, read_source
 from .svg_embed import embed_rig, new_svg
+from .svg_paint import outline_path_data, style_attributes
 
 __all__ = ["load", "loads", "save", "dumps_rig", "rig_to_dict", "rig_from_dict", "Limits"]
 
@@ -85,32 +86,11 @@ def save(rig: Rig, path) -> None:
         write_bytes_atomic(path, text.encode("utf-8"))
 
 
-def _svg_color(c):
-    if c is None:
-        return "none", 1.0
-    r, g, b, a = (float(x) for x in c)
-    return f"#{round(r * 255):02x}{round(g * 255):02x}{round(b * 255):02x}", a
-
-
 def _reference_paths(rig: Rig):
     """Path data and attributes of each part's reference shape, in draw order."""
     out = []
     for part in rig.parts_in_draw_order():
-        pid = part.reference_pose_id(rig.pose_ids)
-        shape = part.shapes.get(pid) or next(iter(part.shapes.values()))
-        v = shape.vertices
-        d = " ".join("M " + " L ".join(f"{v[i, 0]:.6g} {v[i, 1]:.6g}" for i in loop.tolist()) + " Z"
-                     for loop in part.boundary)
-        fill, fa = _svg_color(shape.style.fill)
-        stroke, sa = _svg_color(shape.style.stroke)
-        attrs = {"id": f"nwaymorph-part-{part.id}", "fill": fill, "stroke": stroke, "fill-rule": "evenodd"}
-        if fill != "none" and fa < 1:
-            attrs["fill-opacity"] = f"{fa:.6g}"
-        if stroke != "none":
-            attrs["stroke-width"] = f"{shape.style.stroke_width:.6g}"
-            if sa < 1:
-                attrs["stroke-opacity"] = f"{sa:.6g}"
-        if shape.style.opacity < 1:
-            attrs["opacity"] = f"{shape.style.opacity:.6g}"
-        out.append((d, attrs))
+        shape = part.shapes.get(part.reference_pose_id(rig.pose_ids)) or next(iter(part.shapes.values()))
+        attrs = {"id": f"nwaymorph-part-{part.id}", "fill-rule": "evenodd", **style_attributes(shape.style)}
+        out.append((outline_path_data(shape.vertices, part.boundary), attrs))
     return out
