@@ -12,7 +12,7 @@ import time  # noqa: E402
 
 import numpy as np  # noqa: E402
 
-__all__ = ["disc_mesh", "deformed_poses", "median_time", "machine"]
+__all__ = ["disc_mesh", "deformed_poses", "median_time", "time_stats", "machine"]
 
 
 def disc_mesh(triangle_count):
@@ -45,8 +45,11 @@ def deformed_poses(v, n):
     return out
 
 
-def median_time(fn, repeat, warmup=2):
-    """Median wall time of ``fn()`` in seconds over ``repeat`` runs."""
+def time_stats(fn, repeat, warmup=2):
+    """(median, best) wall time of ``fn()`` in seconds over ``repeat`` runs.
+
+    The best run is the figure least disturbed by other jobs on a shared machine.
+    """
     for _ in range(warmup):
         fn()
     times = []
@@ -54,11 +57,24 @@ def median_time(fn, repeat, warmup=2):
         t0 = time.perf_counter()
         fn()
         times.append(time.perf_counter() - t0)
-    return float(np.median(times))
+    return float(np.median(times)), float(np.min(times))
+
+
+def median_time(fn, repeat, warmup=2):
+    """Median wall time of ``fn()`` in seconds over ``repeat`` runs."""
+    return time_stats(fn, repeat, warmup)[0]
 
 
 def machine():
     import scipy
 
     return {"python": platform.python_version(), "numpy": np.__version__, "scipy": scipy.__version__,
-            "cpu_count": os.cpu_count(), "threads": os.environ.get("OPENBLAS_NUM_THREADS")}
+            "cpu_count": os.cpu_count(), "threads": os.environ.get("OPENBLAS_NUM_THREADS"),
+            # the machine is shared: a load above the core count means the medians are inflated
+            "load_average_1min": round(os.getloadavg()[0], 2), "sparse_backend": _backend()}
+
+
+def _backend():
+    from nwaymorph_fmt.solve.factor import available_backends
+
+    return available_backends()[0]

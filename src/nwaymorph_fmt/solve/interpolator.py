@@ -24,8 +24,10 @@ __all__ = ["Interpolator", "PartInterpolator", "MODES"]
 
 MODES = ("rigid", "linear")
 
-# frames per multi-right-hand-side solve: bounds the (4, T, F) target arrays to ~64 MB
-_BATCH_ELEMENTS = 2_000_000
+# frames per multi-right-hand-side solve: keeps each (T, F) work array near 2 MB. The blend
+# and R(α)S steps are memory-bound; measured, larger chunks fall out of cache and get slower
+# per frame than single frames at 100k triangles
+_BATCH_ELEMENTS = 1_000_000
 
 
 class PartInterpolator:
@@ -91,13 +93,12 @@ class PartInterpolator:
             return out[0] if single else out
         T = self.angles.shape[0]
         step = max(1, _BATCH_ELEMENTS // (4 * T))
-        chunks = []
+        out = np.empty((len(w), self.solver.vertex_count, 2))
         for s in range(0, len(w), step):
             wc, wsc = w[s:s + step], ws[s:s + step]
             angles = self.angles @ wc.T  # (T, F)
             shears = (self.shears @ wsc.T).reshape(3, T, len(wc))
-            chunks.append(self.solver.solve_blend(angles, shears, wc @ self.centroids))
-        out = np.concatenate(chunks)
+            self.solver.solve_blend(angles, shears, wc @ self.centroids, out=out[s:s + step])
         return out[0] if single else out
 
 
