@@ -28,7 +28,7 @@ WAVE = ROOT / "examples" / "wave" / "wave.svg"
 
 
 def _run(argv, cwd=None):
-    done = subprocess.run(argv, cwd=cwd, capture_output=True)
+    done = subprocess.run(argv, cwd=cwd, capture_output=True, check=False)
     if done.returncode:
         raise SystemExit(f"{' '.join(map(str, argv))} failed: {done.stderr.decode().strip()}")
 
@@ -60,9 +60,9 @@ def main():
         # interleaved, so load from other processes on a shared machine hits both sides alike
         ext_times, cmd_times = [], []
         for _ in range(args.repeat + 1):
-            ext_times.append(median_time(lambda: _run(extension, cwd=EXT), 1, warmup=0))
+            ext_times.append(median_time(lambda e=extension: _run(e, cwd=EXT), 1, warmup=0))
             if command is not None:
-                cmd_times.append(median_time(lambda: _run(command), 1, warmup=0))
+                cmd_times.append(median_time(lambda c=command: _run(c), 1, warmup=0))
         ext_s = statistics.median(ext_times[1:])  # the first round warms the file cache
         row = {"extension_median_s": round(ext_s, 4)}
         if command is not None:

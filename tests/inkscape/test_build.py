@@ -9,7 +9,6 @@ placeholders and the checks below test them against the rig itself.
 import re
 
 import numpy as np
-import pytest
 from inkex.tester import ComparisonMixin, TestCase
 from inkex.tester.filters import Compare, CompareNumericFuzzy
 

@@ -9,10 +9,9 @@ save it as Inkscape SVG and render it, and check the saved file with `nwaymorph 
 Needs the Debian packages inkscape, python3-lxml, python3-numpy, python3-cssselect.
 """
 
-import os
+import re
 import shutil
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -80,6 +79,28 @@ def test_it_is_debians_inkex_12(rig_env):
                           env=rig_env["env"], capture_output=True, text=True, check=True)
     version, where = done.stdout.split()
     assert version.startswith("1.2") and where.startswith(rig_env["env"]["PYTHONPATH"])
+
+
+def _inkscape_load_errors(rig_env, profile):
+    """Inkscape's extension-errors.log after it loaded the extensions of ``profile``."""
+    env = dict(rig_env["env"], INKSCAPE_PROFILE_DIR=str(profile))
+    subprocess.run([_inkscape(), str(SVG_DATA / "poses.svg"), f"--export-filename={profile / 'x.png'}"], env=env,
+                   capture_output=True, timeout=300, check=True)
+    log = profile / "extension-errors.log"
+    return log.read_text(encoding="utf-8", errors="replace") if log.is_file() else ""
+
+
+def test_inkscape_loads_every_menu_item(rig_env, tmp_path):
+    names = [re.search(r"<name>(.*?)</name>", p.read_text(encoding="utf-8")).group(1)
+             for p in sorted(rig_env["dir"].glob("*.inx"))]
+    assert len(names) == 6
+    log = _inkscape_load_errors(rig_env, rig_env["dir"].parents[1])
+    assert not [n for n in names if f'"{n}"' in log], log
+    # the log is meaningful: an .inx whose script is missing is reported there
+    broken = tmp_path / "profile" / "extensions" / "nwaymorph"
+    shutil.copytree(rig_env["dir"], broken)
+    (broken / "nwaymorph_build.py").unlink()
+    assert '"Build rig from layers" failed to load' in _inkscape_load_errors(rig_env, tmp_path / "profile")
 
 
 def test_effects_under_inkex_12_and_inkscape_resave(rig_env):
