@@ -5,15 +5,17 @@ inkex's CompareNumericFuzzy. Regenerate with NWAYMORPH_UPDATE_GOLDEN=1 (or EXPOR
 """
 
 import math
+import os
 
 import pytest
 from inkex.tester import ComparisonMixin, TestCase
 from inkex.tester.filters import CompareNumericFuzzy
 
-from ._ext import NS, DataDirMixin, embedded_rig, layers, validate_svg
+from ._ext import DATA, NS, DataDirMixin, embedded_rig, layers, validate_svg
 
 import nwaymorph_add_path  # noqa: E402  (found through _ext's sys.path entry)
 import nwaymorph_position  # noqa: E402
+import nwaymorph_preview  # noqa: E402
 
 
 class PositionGolden(DataDirMixin, ComparisonMixin, TestCase):
@@ -80,3 +82,28 @@ class AddPathChecks(DataDirMixin, TestCase):
         walk = [p for p in embedded_rig(effect.test_output.getvalue())["paths"] if p["id"] == "walk"][0]
         assert [k["time"] for k in walk["keys"]] == [0, 0.4, 0.8, 1]
         assert walk["keys"][-1]["point"] == [1, 0]
+
+    def test_the_paths_own_transform_and_the_layers_are_undone(self):
+        # a path moved by one unit (its transform) and a layer scaled differently give the same
+        # pose-space keys as drawing the moved path in pose-space units
+        text = (DATA / "svg" / "rigged.svg").read_text(encoding="utf-8")
+        text = text.replace('<path id="walk"', '<path id="walk" transform="translate(1,0.5)"')
+        text = text.replace("matrix(25 0 0 25 190 25)", "matrix(40 0 0 40 10 -7)")
+        moved = os.path.join(self.tempdir, "moved.svg")
+        with open(moved, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        effect = self.assertEffect(moved, args=["--id=walk", "--duration=1", "--fps=2"])
+        walk = [p for p in embedded_rig(effect.test_output.getvalue())["paths"] if p["id"] == "walk"][0]
+        assert [k["point"] for k in walk["keys"]] == [[1, 0.5], pytest.approx([1.5, 0.125], abs=1e-6), [2, 0.5]]
+
+
+class PreviewGolden(DataDirMixin, ComparisonMixin, TestCase):
+    # at a pose's own point the preview is exactly that pose, so the golden does not depend on
+    # solver round-off
+    effect_class = nwaymorph_preview.NwaymorphPreview
+    compare_file = "svg/rigged.svg"
+    compare_filters = [CompareNumericFuzzy()]
+    comparisons_cmpfile_dict = {
+        ("--u=0", "--v=0"): "preview__rest.svg",
+        ("--u=1", "--v=0"): "preview__lean.svg",
+    }
