@@ -11,7 +11,7 @@ import pytest
 from inkex.tester import ComparisonMixin, TestCase
 from inkex.tester.filters import CompareNumericFuzzy
 
-from ._ext import DATA, NS, DataDirMixin, embedded_rig, layers, validate_svg
+from ._ext import DATA, NS, DataDirMixin, assert_aborts, embedded_rig, layers, run_extension, validate_svg
 
 import nwaymorph_add_path  # noqa: E402  (found through _ext's sys.path entry)
 import nwaymorph_position  # noqa: E402
@@ -107,3 +107,34 @@ class PreviewGolden(DataDirMixin, ComparisonMixin, TestCase):
         ("--u=0", "--v=0"): "preview__rest.svg",
         ("--u=1", "--v=0"): "preview__lean.svg",
     }
+
+
+RIGGED = DATA / "svg" / "rigged.svg"
+
+
+def test_a_selected_layer_itself_is_the_target():
+    out, _, status = run_extension(nwaymorph_position.NwaymorphPosition, RIGGED, "--id=rest", "--u=3", "--v=3")
+    assert status is None and layers(out)["rest"].get(f"{{{NS}}}position") == "3,3"
+
+
+@pytest.mark.parametrize("args, says", [
+    (("--id=rest-square", "--id=lean-square"), "spans several layers"),
+    (("--id=walk",), "drawn by N-way Morph, not a pose"),
+])
+def test_position_refuses_an_ambiguous_or_wrong_layer(args, says):
+    assert_aborts(nwaymorph_position.NwaymorphPosition, RIGGED, *args, "--u=3", "--v=3", says=says)
+
+
+@pytest.mark.parametrize("args, edit, says", [
+    (("--id=rest-square",), None, "must be drawn on the 'Pose space' layer"),
+    (("--id=walk",), ('d="M 0,0 C 0.25,-0.5 0.75,-0.5 1,0"', 'd="M 0,0 L 1,0 L 1,1 Z"'), "is closed"),
+    (("--id=walk",), ('d="M 0,0 C 0.25,-0.5 0.75,-0.5 1,0"', 'd="M 0,0 L 1,0 M 2,2 L 3,3"'), "has 2 pieces"),
+    (("--id=walk", "--path_id=a/b"), None, "is not a valid id"),
+    ((), None, "select exactly one open path"),
+])
+def test_add_path_refusals(tmp_path, args, edit, says):
+    doc = RIGGED
+    if edit:
+        doc = tmp_path / "edited.svg"
+        doc.write_text(RIGGED.read_text(encoding="utf-8").replace(*edit), encoding="utf-8")
+    assert_aborts(nwaymorph_add_path.NwaymorphAddPath, doc, *args, says=says)
