@@ -7,7 +7,9 @@ vertices), bending and turning over the frames; frames are built directly (close
 only the exporter is timed. Prints medians over repeats of: the baseline (``json.dumps`` of
 the boundary coordinates of every frame, the least any exporter pays to serialise them), the
 exact export (one keyframe per frame), the export with ``--tolerance`` pixels, their ratios,
-and the file sizes. Target: the exact 240-frame export under 1 s.
+and the file sizes. Target: the exact 240-frame export under 1 s. Also (no target) a textured
+part of ``--textured-cells`` (2 * 16^2 = 512 triangles, two 64x64 pose textures) over
+``--textured-frames`` frames: piecewise-affine layers, two per triangle and texture.
 """
 
 import argparse
@@ -60,6 +62,32 @@ def make_clip(frames, cells):
     return Clip(rig, "wave", 24.0, True, np.arange(frames) / 24.0, np.zeros((frames, 2)), out)
 
 
+def make_textured_clip(frames, cells):
+    """The vector clip's motion on a textured part: two pose textures, weights crossing over."""
+    import io
+
+    from PIL import Image as PILImage
+
+    from nwaymorph_fmt.io.assets import data_uri
+    from nwaymorph_fmt.model import Image, Texture
+
+    def encode_png(rgba):
+        buf = io.BytesIO()
+        PILImage.fromarray(rgba, "RGBA").save(buf, format="PNG")
+        return buf.getvalue()
+
+    clip = make_clip(frames, cells)
+    part = clip.rig.parts[0]
+    base = part.shapes["a"].vertices
+    uv = (base - base.min(axis=0)) / np.ptp(base, axis=0) * 63.0
+    y, x = np.mgrid[0:64, 0:64] / 63.0
+    for k, pid in enumerate(("a", "b")):
+        img = np.stack([255 * x, 255 * y, 255 * (1 - x) * k + 120 * (1 - k), 255 + 0 * x], axis=-1)
+        clip.rig.assets.append(Image(f"tex{k}", data_uri(encode_png(np.round(img).astype(np.uint8))), 64, 64))
+        part.shapes[pid].texture = Texture(f"tex{k}", uv)
+    return clip
+
+
 def _median_time(fn, repeat):
     times, result = [], None
     for _ in range(repeat):
@@ -75,6 +103,8 @@ def main():
     ap.add_argument("--cells", type=int, default=32)
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--tolerance", type=float, default=0.25)
+    ap.add_argument("--textured-cells", type=int, default=16)
+    ap.add_argument("--textured-frames", type=int, default=60)
     args = ap.parse_args()
     clip = make_clip(args.frames, args.cells)
     loop = clip.rig.parts[0].boundary[0]
@@ -83,6 +113,8 @@ def main():
     exact_s, exact = _median_time(lambda: encode_lottie(lottie_document(clip)[0]), args.repeat)
     opts = LottieOptions(tolerance=args.tolerance)
     reduced_s, reduced = _median_time(lambda: encode_lottie(lottie_document(clip, opts)[0]), args.repeat)
+    tex = make_textured_clip(args.textured_frames, args.textured_cells)
+    tex_s, tex_doc = _median_time(lambda: encode_lottie(lottie_document(tex)[0]), max(1, args.repeat // 2))
     print(json.dumps({
         "frames": args.frames, "triangles": len(clip.rig.parts[0].triangles), "boundary_vertices": len(loop),
         "repeat": args.repeat,
@@ -95,6 +127,8 @@ def main():
         "bytes_exact": len(exact), "bytes_reduced": len(reduced),
         "reduced_over_exact_size_ratio": round(len(reduced) / len(exact), 3),
         "target_s": 1.0, "meets_target": exact_s < 1.0,
+        "textured_triangles": len(tex.rig.parts[0].triangles), "textured_frames": args.textured_frames,
+        "textured_s_median": round(tex_s, 4), "textured_bytes": len(tex_doc),
     }, indent=2))
 
 

@@ -319,3 +319,29 @@ def test_solver_frames_export_and_play(make):
     for player in PLAYERS:
         mad, off = compare(lottie_frames(encode_lottie(doc), [f], SIZE, player=player)[0], ref)
         assert mad < MAD and off < OFF, (player, mad, off)
+
+
+def test_single_frame_and_fractional_times():
+    clip = vector_clip()
+    one = type(clip)(clip.rig, "still", clip.fps, False, clip.times[:1], clip.points[:1], clip.frames[:1])
+    doc, keys = lottie_document(one)
+    assert_valid(doc)
+    assert keys == 0 and doc["op"] == 1
+    # a recorded gesture: frames at uneven times become fractional keyframe times
+    uneven = type(clip)(clip.rig, "gesture", 10.0, False, np.cumsum(np.r_[0, np.linspace(0.05, 0.15, 11)]),
+                        clip.points, clip.frames)
+    doc, _ = lottie_document(uneven)
+    assert_valid(doc)
+    times = [k["t"] for k in _path_keyframes(doc, "square")[0]["k"]]
+    np.testing.assert_allclose(times, (uneven.times - uneven.times[0]) * 10.0, atol=1e-9)
+    assert any(not float(t).is_integer() for t in times)
+
+
+def test_pose_without_texture_drops_out_of_the_blend():
+    clip = textured_clip()
+    clip.rig.parts[0].shapes["b"].texture = None
+    doc, _ = lottie_document(clip)
+    assert_valid(doc)
+    images = [x for x in doc["layers"] if x["ty"] == 2]
+    assert {x["refId"] for x in images} == {doc["assets"][0]["id"]} and len(doc["assets"]) == 1
+    assert all(x["ks"]["o"] == {"a": 0, "k": 100.0} for x in images)  # the one texture, fully

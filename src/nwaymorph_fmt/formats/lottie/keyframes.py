@@ -51,17 +51,14 @@ def keyframed(frames, values, *, hold=False, wrap=False):
     values = list(values)
     if len(values) == 1:
         return static(values[0])
-    keys = []
-    last = len(values) - 1
-    for i, (t, v) in enumerate(zip(frames, values)):
-        key = {"t": t, "s": [v] if wrap else v}
-        if i < last:
-            if hold:
-                key["h"] = 1
-            else:
-                key["o"] = LINEAR_OUT
-                key["i"] = LINEAR_IN
-        keys.append(key)
+    if wrap:
+        values = [[v] for v in values]
+    frames = list(frames)
+    if hold:
+        keys = [{"t": t, "s": v, "h": 1} for t, v in zip(frames[:-1], values[:-1])]
+    else:
+        keys = [{"t": t, "s": v, "o": LINEAR_OUT, "i": LINEAR_IN} for t, v in zip(frames[:-1], values[:-1])]
+    keys.append({"t": frames[-1], "s": values[-1]})
     return {"a": 1, "k": keys}
 
 

@@ -77,7 +77,11 @@ def hold_keys(values, tolerance):
         Increasing indices starting with 0.
     """
     v = _as_samples(values)
-    tol = 0.0 if tolerance is None else float(tolerance)
+    if tolerance is None:
+        # exact: a sample equal to its predecessor equals the last kept one (by induction)
+        changed = (v[1:] != v[:-1]).any(axis=(1, 2))
+        return np.concatenate([[0], np.nonzero(changed)[0] + 1]).astype(np.int64)
+    tol = float(tolerance)
     keep = [0]
     last = v[0]
     for i in range(1, len(v)):
