@@ -1,18 +1,15 @@
-"""Test clips built directly from Frame objects, with closed-form geometry.
-
-``Clip`` mirrors the animation helper's dataclass (``nwaymorph_fmt.anim.Clip``: rig, path_id,
-fps, loop, times, points, frames); when that lands the exporters take either.
-"""
+"""Test clips built directly from Frame objects, with closed-form geometry, as
+:class:`nwaymorph_fmt.anim.Clip` (``solved`` re-solves them with the project's solver)."""
 
 from __future__ import annotations
 
 import base64
 import io
-from dataclasses import dataclass, field
 
 import numpy as np
 from PIL import Image as PILImage
 
+from nwaymorph_fmt.anim import Clip
 from nwaymorph_fmt.model import (
     Canvas,
     Image,
@@ -27,17 +24,6 @@ from nwaymorph_fmt.model import (
 from nwaymorph_fmt.solve.frame import Frame, PartFrame
 
 __all__ = ["Clip", "grid_mesh", "vector_clip", "textured_clip", "texture_images", "rotation", "solved"]
-
-
-@dataclass
-class Clip:
-    rig: Rig
-    path_id: str
-    fps: float
-    loop: bool
-    times: np.ndarray
-    points: np.ndarray
-    frames: list = field(default_factory=list)
 
 
 def rotation(theta):

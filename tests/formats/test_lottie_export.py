@@ -118,6 +118,18 @@ def _interior_alpha(clip, data, frames, player):
     return out
 
 
+@pytest.mark.parametrize("kind", ["vector", "textured"])
+@pytest.mark.parametrize("player", PLAYERS)
+def test_players_match_project_renderer(kind, player):
+    from nwaymorph_fmt.render import render_frame
+
+    clip = _clip(kind)
+    frames = [0, len(clip.frames) // 2, len(clip.frames) - 1]
+    for f, img in zip(frames, lottie_frames(_exported(kind), frames, SIZE, player=player)):
+        mad, off = compare(img, render_frame(clip.rig, clip.frames[f], size=SIZE))
+        assert mad < MAD and off < OFF, (player, f, mad, off)
+
+
 @pytest.mark.parametrize("player", PLAYERS)
 def test_textured_part_has_no_seams(player):
     # rlottie draws opaque images at alpha 253 even away from any edge, ThorVG at 255; shared
@@ -229,6 +241,18 @@ def test_frame_sequence_mode_plays_the_rendered_frames(monkeypatch):
         for f, img in zip(frames, lottie_frames(data, frames, SIZE, player=player)):
             mad, off = compare(img, rendered[f])
             assert mad < 1.5 and off < 0.005, (player, f, mad, off)
+
+
+def test_frame_sequence_with_the_project_renderer():
+    from nwaymorph_fmt.render import render_frame
+
+    clip = _clip("textured")
+    data = encode_lottie(lottie_document(clip, {"mode": "frames"})[0])
+    f = len(clip.frames) - 1
+    for player in PLAYERS:
+        mad, off = compare(lottie_frames(data, [f], SIZE, player=player)[0],
+                           render_frame(clip.rig, clip.frames[f], size=SIZE))
+        assert mad < 1.5 and off < 0.005, (player, mad, off)
 
 
 def test_deterministic_bytes_and_atomic_write(tmp_path):

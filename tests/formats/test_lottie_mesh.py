@@ -8,7 +8,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from nwaymorph_fmt.formats.lottie.mesh import (
-    decompose_linear, grow_triangles, mask_growth, stack_opacities, triangle_affines,
+    decompose_linear,
+    grow_triangles,
+    mask_growth,
+    stack_opacities,
+    triangle_affines,
 )
 
 from .lottie_svg_clips import rotation

@@ -1,6 +1,7 @@
 """Animated SVG in a real browser: headless Chromium (Debian package ``chromium``, driven by
 PyPI ``playwright`` with ``executable_path``, no browser download) paused at frame times with
-``pauseAnimations()`` / ``setCurrentTime(t)``, screenshots against the closed-form reference.
+``pauseAnimations()`` / ``setCurrentTime(t)``, screenshots against the closed-form reference
+and the project renderer.
 
 This is the check that browsers interpolate our ``d`` values and compose the
 ``animateTransform`` chain (first ``replace``, then ``sum``) as intended.
@@ -16,6 +17,7 @@ import pytest
 from PIL import Image
 
 from nwaymorph_fmt.formats.svg_anim_export import svg_document
+from nwaymorph_fmt.render import render_frame
 
 from .lottie_svg_clips import texture_images, textured_clip, vector_clip
 from .lottie_svg_reference import compare, reference_frame
@@ -67,6 +69,8 @@ def test_chromium_plays_the_frames(page, kind, tmp_path):
         assert img.shape[:2] == SIZE[::-1]
         mad, off = compare(img, reference_frame(clip, f, SIZE, ss=3, textures=tex))
         assert mad < MAD and off < OFF, (kind, f, mad, off)
+        mad, off = compare(img, render_frame(clip.rig, clip.frames[f], size=SIZE))
+        assert mad < MAD and off < OFF, ("renderer", kind, f, mad, off)
 
 
 def test_chromium_loops_back_to_the_first_frame(page, tmp_path):
