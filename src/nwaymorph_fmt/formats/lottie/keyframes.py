@@ -64,5 +64,5 @@ def keyframed(frames, values, *, hold=False, wrap=False):
 
 def bezier(points, closed=True):
     """A polygon bezier (zero tangents) from (V, 2) rounded points given as a list of pairs."""
-    zeros = [[0, 0]] * len(points)
-    return {"c": closed, "v": points, "i": zeros, "o": zeros}
+    # distinct lists: players that load the dict itself (not its JSON) may convert tangents in place
+    return {"c": closed, "v": points, "i": [[0, 0] for _ in points], "o": [[0, 0] for _ in points]}
