@@ -369,3 +369,21 @@ def test_pose_without_texture_drops_out_of_the_blend():
     images = [x for x in doc["layers"] if x["ty"] == 2]
     assert {x["refId"] for x in images} == {doc["assets"][0]["id"]} and len(doc["assets"]) == 1
     assert all(x["ks"]["o"] == {"a": 0, "k": 100.0} for x in images)  # the one texture, fully
+
+
+@pytest.mark.parametrize("size, scale", [((300, 150), None), (None, 0.5)])
+def test_size_and_scale_place_the_canvas_like_the_renderer(size, scale):
+    from nwaymorph_fmt.render import render_frame
+
+    clip = _clip("textured")
+    doc, _ = lottie_document(clip, {"size": size, "scale": scale})
+    assert_valid(doc)
+    assert doc["layers"][0]["ty"] == 0 and doc["assets"][-1]["id"] == "canvas"  # a precomp
+    f = len(clip.frames) - 1
+    ref = render_frame(clip.rig, clip.frames[f], size=size, scale=scale)
+    assert (doc["w"], doc["h"]) == (ref.shape[1], ref.shape[0])
+    for player in PLAYERS:
+        mad, off = compare(lottie_frames(encode_lottie(doc), [f], (doc["w"], doc["h"]), player=player)[0], ref)
+        assert mad < MAD and off < OFF, (player, mad, off)
+    with pytest.raises(ExportError):
+        LottieOptions(scale=0)

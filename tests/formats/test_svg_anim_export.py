@@ -170,3 +170,16 @@ def test_size_scales_through_viewbox():
     assert np.abs(halved[..., 3] - small[..., 3]).mean() < 4
     with pytest.raises(ExportError):
         SvgAnimOptions(size=(0, 10))
+
+
+@pytest.mark.parametrize("kind", ["vector", "textured"])
+@pytest.mark.parametrize("size, scale", [((300, 150), None), ((120, 160), None), (None, 0.5)])
+def test_size_and_scale_place_the_canvas_like_the_renderer(kind, size, scale):
+    from nwaymorph_fmt.render import render_frame
+
+    clip = _clip(kind)
+    img = resvg_rgba(svg_document(clip, {"size": size, "scale": scale}))
+    ref = render_frame(clip.rig, clip.frames[0], size=size, scale=scale)
+    assert img.shape == ref.shape
+    mad, off = compare(img, ref)
+    assert mad < MAD and off < OFF, (mad, off)

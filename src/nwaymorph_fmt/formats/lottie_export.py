@@ -12,9 +12,10 @@ from dataclasses import dataclass, replace
 from typing import Literal
 
 from ..errors import ExportError
-from .lottie.document import build_lottie, frame_sequence_document
+from .lottie.document import build_lottie, frame_sequence_document, placed
 from .lottie.tracks import (
-    canvas_size, check_export_options, coerce_options, frame_numbers, part_tracks, render_pngs, write_export,
+    canvas_size, check_export_options, coerce_options, frame_numbers, part_tracks, render_pngs, viewport,
+    write_export,
 )
 
 __all__ = ["LottieExporter", "LottieOptions", "lottie_document", "encode_lottie"]
@@ -39,15 +40,23 @@ class LottieOptions:
         triangles overlap and no seam shows.
     base_dir : str or None
         Folder that relative texture references resolve against (the rig file's folder).
+    size : (int, int) or None
+        Composition width and height; the canvas is fitted into it (uniform scale, centred)
+        as the renderer does, through a precomposition layer. ``None``: the canvas (times
+        ``scale``) rounded up.
+    scale : float or None
+        Pixels per canvas unit.
     """
 
     mode: Literal["layers", "frames"] = "layers"
     tolerance: float | None = None
     grow: float = 1.0
     base_dir: str | None = None
+    size: tuple[int, int] | None = None
+    scale: float | None = None
 
     def __post_init__(self):
-        check_export_options("lottie", self.mode, self.tolerance, self.grow)
+        check_export_options("lottie", self.mode, self.tolerance, self.grow, self.size, self.scale)
 
 
 def lottie_document(clip, options=None, progress=None):
@@ -74,13 +83,17 @@ def lottie_document(clip, options=None, progress=None):
     opts = coerce_options(LottieOptions, options)
     frames = frame_numbers(clip)
     width, height = canvas_size(clip.rig)
+    vp = viewport(clip.rig, opts.size, opts.scale)
     if opts.mode == "frames":
-        pngs = render_pngs(clip, (width, height), opts.base_dir, progress)
-        doc = frame_sequence_document(clip.path_id, float(clip.fps), frames, pngs, width, height)
+        pngs = render_pngs(clip, (vp.width, vp.height), opts.base_dir, progress)
+        doc = frame_sequence_document(clip.path_id, float(clip.fps), frames, pngs, vp.width, vp.height)
         return doc, 2 * len(pngs)
     tracks = part_tracks(clip)
-    return build_lottie(clip, tracks, width=width, height=height, tolerance=opts.tolerance,
-                        grow_px=opts.grow, base_dir=opts.base_dir, frames=frames)
+    doc, keyframes = build_lottie(clip, tracks, width=width, height=height, tolerance=opts.tolerance,
+                                  grow_px=opts.grow / vp.scale, base_dir=opts.base_dir, frames=frames)
+    if (vp.width, vp.height, vp.scale, tuple(vp.offset)) != (width, height, 1.0, (0.0, 0.0)):
+        doc = placed(doc, vp.width, vp.height, vp.scale, vp.offset)
+    return doc, keyframes
 
 
 def encode_lottie(document) -> bytes:

@@ -23,14 +23,13 @@ from typing import Literal
 import numpy as np
 from lxml import etree
 
-from ..errors import ExportError
 from ..model import boundary_loops
 from .lottie.document import COLOR_TOLERANCE
 from .lottie.mesh import decompose_linear, grow_triangles, mask_growth, stack_opacities, triangle_affines
 from .lottie.reduction import hold_keys, linear_keys
 from .lottie.tracks import (
     canvas_size, check_export_options, coerce_options, frame_numbers, image_data_uri, part_tracks, render_pngs,
-    write_export,
+    viewport, write_export,
 )
 
 __all__ = ["SvgAnimExporter", "SvgAnimOptions", "svg_document", "path_data", "SVG_NS"]
@@ -54,8 +53,10 @@ class SvgAnimOptions:
     base_dir : str or None
         Folder that relative texture references resolve against.
     size : (int, int) or None
-        Display width and height in pixels (the drawing scales to it through ``viewBox``);
-        ``None``: the rig canvas rounded up.
+        Output width and height in pixels; the canvas is fitted into it (uniform scale,
+        centred), as the renderer does. ``None``: the canvas (times ``scale``) rounded up.
+    scale : float or None
+        Pixels per canvas unit.
     """
 
     mode: Literal["layers", "frames"] = "layers"
@@ -63,16 +64,10 @@ class SvgAnimOptions:
     grow: float = 0.75
     base_dir: str | None = None
     size: tuple[int, int] | None = None
+    scale: float | None = None
 
     def __post_init__(self):
-        check_export_options("svg", self.mode, self.tolerance, self.grow)
-        if self.size is not None:
-            try:
-                w, h = (int(x) for x in self.size)
-            except (TypeError, ValueError):
-                raise ExportError(f"size must be (width, height), not {self.size!r}") from None
-            if not (0 < w <= 16384 and 0 < h <= 16384):
-                raise ExportError(f"size must be between 1x1 and 16384x16384, not {w}x{h}")
+        check_export_options("svg", self.mode, self.tolerance, self.grow, self.size, self.scale)
 
 
 def _num(x, decimals=3) -> str:
@@ -210,12 +205,14 @@ def _textured_group(tl, parent, defs, track, rig, opts, images):
             etree.SubElement(tg, f"{{{SVG_NS}}}use", {"href": f"#{images[texture.image]}", "clip-path": f"url(#{cid})"})
 
 
-def _flipbook(tl, root, pngs, width, height):
+def _flipbook(tl, root, pngs, box):
+    """One ``<image>`` per frame covering the viewBox ``box`` (x, y, width, height)."""
     n = len(pngs)
+    x, y, w, h = _nums(box, 4)
     for f, png in enumerate(pngs):
         uri = "data:image/png;base64," + base64.b64encode(png).decode("ascii")
-        el = etree.SubElement(root, f"{{{SVG_NS}}}image", {"id": f"frame-{f}", "width": str(width),
-                                                          "height": str(height), "href": uri})
+        el = etree.SubElement(root, f"{{{SVG_NS}}}image", {"id": f"frame-{f}", "x": x, "y": y, "width": w,
+                                                          "height": h, "href": uri})
         el.set("visibility", "visible" if f == 0 else "hidden")
         steps = ([] if f == 0 else [(0, "hidden")]) + [(f, "visible")] + ([(f + 1, "hidden")] if f + 1 < n else [])
         if n > 1:
@@ -241,13 +238,15 @@ def svg_document(clip, options=None, progress=None) -> bytes:
     opts = coerce_options(SvgAnimOptions, options)
     frames = frame_numbers(clip)
     width, height = canvas_size(clip.rig)
-    shown = (width, height) if opts.size is None else tuple(int(x) for x in opts.size)
-    root = etree.Element(f"{{{SVG_NS}}}svg", {"version": "1.1", "width": str(shown[0]), "height": str(shown[1]),
-                                              "viewBox": f"0 0 {width} {height}"}, nsmap={None: SVG_NS})
+    vp = viewport(clip.rig, opts.size, opts.scale)
+    # pixel = canvas * scale + offset, the renderer's mapping, as a viewBox of the output's aspect
+    box = [-vp.offset[0] / vp.scale, -vp.offset[1] / vp.scale, vp.width / vp.scale, vp.height / vp.scale]
+    root = etree.Element(f"{{{SVG_NS}}}svg", {"version": "1.1", "width": str(vp.width), "height": str(vp.height),
+                                              "viewBox": " ".join(_nums(box, 4))}, nsmap={None: SVG_NS})
     etree.SubElement(root, f"{{{SVG_NS}}}title").text = clip.path_id
     tl = _Timeline(frames, clip.fps, clip.loop, opts.tolerance)
     if opts.mode == "frames":
-        _flipbook(tl, root, render_pngs(clip, shown, opts.base_dir, progress), width, height)
+        _flipbook(tl, root, render_pngs(clip, (vp.width, vp.height), opts.base_dir, progress), box)
     else:
         defs = etree.SubElement(root, f"{{{SVG_NS}}}defs")
         images: dict[str, str] = {}

@@ -26,7 +26,7 @@ from .mesh import decompose_linear, grow_triangles, mask_growth, stack_opacities
 from .reduction import hold_keys, linear_keys
 from .tracks import PartTrack, image_data_uri
 
-__all__ = ["LottieBuild", "build_lottie", "frame_sequence_document", "COLOR_TOLERANCE", "BODYMOVIN_VERSION"]
+__all__ = ["LottieBuild", "build_lottie", "frame_sequence_document", "placed", "COLOR_TOLERANCE", "BODYMOVIN_VERSION"]
 
 BODYMOVIN_VERSION = "5.7.0"
 SPEC_VERSION = 10000  # Lottie 1.0, the schema lottie-specs ships
@@ -250,3 +250,16 @@ def frame_sequence_document(name, fps, frames, pngs, width, height):
         opacity = keyframed([t for t, _ in steps], [v for _, v in steps], hold=True, wrap=True)
         build.layers.append(build.layer(2, f"frame {f}", _ks(o=opacity), refId=aid))
     return build.document(name, float(fps), width, height)
+
+
+def placed(doc, width, height, scale, offset):
+    """``doc`` moved into a ``width`` x ``height`` composition: ``pixel = canvas * scale + offset``.
+
+    The original layers become a precomposition asset shown by one precomp layer (``ty`` 0)
+    with that scale and position; the asset and layer ids inside are kept.
+    """
+    inner = {"id": "canvas", "nm": doc["nm"], "layers": doc["layers"]}
+    ks = _ks(p=static(rounded(offset, POS)), s=static(rounded([100.0 * scale, 100.0 * scale], SCALE)))
+    layer = {"ddd": 0, "ind": 1, "ty": 0, "nm": "canvas", "refId": "canvas", "sr": 1, "ks": ks, "ao": 0,
+             "w": doc["w"], "h": doc["h"], "ip": 0, "op": doc["op"], "st": 0, "bm": 0}
+    return {**doc, "w": int(width), "h": int(height), "assets": doc["assets"] + [inner], "layers": [layer]}

@@ -21,7 +21,7 @@ from ...model import Part, Texture
 
 __all__ = [
     "PartTrack", "part_tracks", "frame_numbers", "image_data_uri", "canvas_size", "render_pngs",
-    "coerce_options", "check_export_options", "write_export", "TRANSPARENT",
+    "coerce_options", "check_export_options", "viewport", "write_export", "TRANSPARENT",
 ]
 
 TRANSPARENT = (0.0, 0.0, 0.0, 0.0)
@@ -243,14 +243,14 @@ def coerce_options(cls, options):
     raise ExportError(f"options must be a {cls.__name__} or a dict, not {type(options).__name__}")
 
 
-def check_export_options(fmt, mode, tolerance, grow) -> None:
+def check_export_options(fmt, mode, tolerance, grow, size=None, scale=None) -> None:
     """Check the options the Lottie and SVG exporters share.
 
     Raises
     ------
     ExportError
         ``mode`` not ``layers``/``frames``, negative or non-finite ``tolerance``, ``grow``
-        outside [0, 8] pixels.
+        outside [0, 8] pixels, ``size`` not two integers in [1, 16384], ``scale`` not positive.
     """
     if mode not in ("layers", "frames"):
         raise ExportError(f"{fmt} mode must be 'layers' or 'frames', not {mode!r}")
@@ -258,6 +258,29 @@ def check_export_options(fmt, mode, tolerance, grow) -> None:
         raise ExportError(f"tolerance must be a non-negative number of pixels, not {tolerance!r}")
     if not (isinstance(grow, (int, float)) and math.isfinite(grow) and 0 <= grow <= 8):
         raise ExportError(f"grow must be between 0 and 8 pixels, not {grow!r}")
+    if size is not None:
+        try:
+            w, h = (int(x) for x in size)
+        except (TypeError, ValueError):
+            raise ExportError(f"size must be (width, height), not {size!r}") from None
+        if not (0 < w <= 16384 and 0 < h <= 16384):
+            raise ExportError(f"size must be between 1x1 and 16384x16384, not {w}x{h}")
+    if scale is not None and not (isinstance(scale, (int, float)) and math.isfinite(scale) and scale > 0):
+        raise ExportError(f"scale must be a positive number, not {scale!r}")
+
+
+def viewport(rig, size=None, scale=None):
+    """How canvas units map to output pixels, exactly as the renderer does it.
+
+    Returns
+    -------
+    Viewport
+        :func:`nwaymorph_fmt.render.raster.fit_viewport` of the rig canvas: the canvas fitted
+        (uniform scale, centred) into ``size``, or scaled by ``scale``.
+    """
+    from ...render.raster import fit_viewport
+
+    return fit_viewport((rig.canvas.width, rig.canvas.height), size, scale)
 
 
 def write_export(fmt, out_path, data: bytes, frames: int, exact: bytes | None = None, **extra) -> dict:
