@@ -83,17 +83,17 @@ class RigidSolver:
         W = sp.diags(np.concatenate([self.areas, self.areas]))
         GtW = (G.T @ W).tocsr()
         K = (GtW @ G).tocsc()
+        self._check_connected(K)
         # pin vertex 0: drop its row and column (SPD on a connected mesh)
         self._rhs_op = GtW[1:].tocsr()  # (V-1, 2T): gradient targets -> right-hand side
         self._factor = SpdFactor(K[1:, 1:], what="rigid interpolation system")
         m = np.zeros(V)
         np.add.at(m, tri.reshape(-1), np.repeat(self.areas / 3.0, 3))
         self.centroid_weights = m / m.sum()
-        self._check_connected(K)
 
     def _check_connected(self, K):
-        # an unconnected vertex (in no triangle) or a second component makes K_ff singular in
-        # exact arithmetic; SuperLU may not notice, so check the structure instead
+        # an unconnected vertex (in no triangle) or a second component makes K_ff singular;
+        # say so plainly instead of letting the factorisation fail
         from scipy.sparse.csgraph import connected_components
 
         n, _ = connected_components(K, directed=False)
@@ -126,7 +126,7 @@ class RigidSolver:
         g[:T, :F], g[T:, :F], g[:T, F:], g[T:, F:] = targets
         return self._finish(g, centroids, single)
 
-    def solve_blend(self, angles, shears, centroids) -> np.ndarray:
+    def solve_blend(self, angles, shears, centroids, out=None) -> np.ndarray:
         """Like :meth:`solve` with targets ``R(α) S`` built in place (the per-frame fast path).
 
         Parameters
@@ -135,6 +135,8 @@ class RigidSolver:
         shears : (3, T, F) float ndarray
             ``(S00, S01, S11)``.
         centroids : (F, 2) float ndarray
+        out : (F, V, 2) float ndarray, optional
+            Written in place (a slice of a larger batch, say) and returned.
 
         Returns
         -------
@@ -151,20 +153,17 @@ class RigidSolver:
         np.multiply(c, s01, out=g[T:, :F]); np.multiply(s, s11, out=tmp); g[T:, :F] -= tmp  # noqa: E702
         np.multiply(s, s00, out=g[:T, F:]); np.multiply(c, s01, out=tmp); g[:T, F:] += tmp  # noqa: E702
         np.multiply(s, s01, out=g[T:, F:]); np.multiply(c, s11, out=tmp); g[T:, F:] += tmp  # noqa: E702
-        return self._finish(g, centroids, False)
+        return self._finish(g, centroids, False, out)
 
-    def _finish(self, g, centroids, single):
+    def _finish(self, g, centroids, single, out=None):
         F = g.shape[1] // 2
-        sol = self._factor.solve(self._rhs_op @ g)  # (V-1, 2F)
-        V = self.vertex_count
-        out = np.empty((F, V, 2))
-        out[:, 0] = 0.0
-        out[:, 1:, 0] = sol[:, :F].T
-        out[:, 1:, 1] = sol[:, F:].T
-        m = self.centroid_weights
-        shift = np.asarray(centroids, dtype=np.float64).reshape(F, 2)
-        shift = shift - np.stack([sol[:, :F].T @ m[1:], sol[:, F:].T @ m[1:]], axis=-1)
-        out += shift[:, None, :]
+        sol = self._factor.solve(self._rhs_op @ g)  # (V-1, 2F): columns [x frames | y frames]
+        # translation: vertex 0 sits at the origin, so the centroid is m[1:] @ sol
+        shift = np.asarray(centroids, dtype=np.float64).reshape(F, 2) - (self.centroid_weights[1:] @ sol).reshape(2, F).T
+        if out is None:
+            out = np.empty((F, self.vertex_count, 2))
+        out[:, 0] = shift
+        np.add(sol.reshape(-1, 2, F).transpose(2, 0, 1), shift[:, None, :], out=out[:, 1:])
         return out[0] if single else out
 
 
