@@ -166,9 +166,13 @@ def test_exact_export_has_one_path_keyframe_per_frame_at_the_frame_vertices():
     doc = json.loads(_exported("vector"))
     outer = _path_keyframes(doc, "square")[0]["k"]
     loop = clip.rig.part("square").boundary[0]
-    assert [k["t"] for k in outer] == list(range(len(clip.frames)))
-    for k, frame in zip(outer, clip.frames):
+    # the clip loops: a closing key at op repeats frame 0, so in-betweens move towards it
+    assert [k["t"] for k in outer] == list(range(len(clip.frames) + 1)) and doc["op"] == len(clip.frames)
+    for k, frame in zip(outer, clip.frames + clip.frames[:1]):
         np.testing.assert_allclose(k["s"][0]["v"], frame.parts["square"].vertices[loop], atol=5e-4)
+    textured = json.loads(_exported("textured"))  # does not loop: no closing key
+    image = next(x for x in textured["layers"] if x["ty"] == 2)
+    assert image["ks"]["o"]["k"][-1]["t"] == len(_clip("textured").frames) - 1
 
 
 def _interpolate_keys(keys, t):

@@ -37,11 +37,14 @@ POS, ANGLE, SCALE, OPACITY, COLOR = 3, 4, 4, 3, 4  # decimals kept per kind of v
 class LottieBuild:
     """Accumulates layers and assets of one document and counts keyframes."""
 
-    def __init__(self, frames, tolerance):
+    def __init__(self, frames, tolerance, loop=False):
         self.frames = np.asarray(frames, dtype=np.float64)
         self.t = [int(x) if float(x).is_integer() else float(x) for x in self.frames]
         self.op = self.t[-1] + 1
         self.tolerance = tolerance
+        # a looping clip's linear keys run on to frame 0's values at op, so players that draw
+        # in-between times (lottie-web sub-frames) move towards the loop's start, as SMIL does
+        self.loop = bool(loop) and len(self.t) > 1
         self.layers: list[dict] = []
         self.nulls: list[dict] = []
         self.assets: list[dict] = []
@@ -70,9 +73,20 @@ class LottieBuild:
         if (r == r[0]).all():
             return static(r[0].tolist())
         tol = tolerance if self.tolerance is not None else None
-        idx = hold_keys(r, tol) if hold else linear_keys(self.frames, r, tol)
+        if hold:
+            idx, t = hold_keys(r, tol), self.t
+        else:
+            frames, t, (r,) = self.linear_timeline(r)
+            idx = linear_keys(frames, r, tol)
         self.keyframes += len(idx)
-        return keyframed([self.t[i] for i in idx], [r[i].tolist() for i in idx], hold=hold, wrap=scalar)
+        return keyframed([t[i] for i in idx], [r[i].tolist() for i in idx], hold=hold, wrap=scalar)
+
+    def linear_timeline(self, *arrays):
+        """Frame numbers, keyframe times and per-frame arrays for linear keys (loop-closed)."""
+        if not self.loop:
+            return self.frames, self.t, arrays
+        return (np.append(self.frames, self.op), self.t + [self.op],
+                tuple(np.concatenate([a, a[:1]]) for a in arrays))
 
     def asset(self, rig, image_id, base_dir):
         """Id of the embedded image asset for rig image ``image_id`` (added once)."""
@@ -107,9 +121,10 @@ def _path_prop(build, points):
     r = np.round(points, POS) + 0.0
     if (r == r[0]).all():
         return static(bezier(r[0].tolist()))
-    idx = linear_keys(build.frames, points, build.tolerance)
+    frames, t, (points, r) = build.linear_timeline(points, r)
+    idx = linear_keys(frames, points, build.tolerance)
     build.keyframes += len(idx)
-    return keyframed([build.t[i] for i in idx], [bezier(r[i].tolist()) for i in idx], wrap=True)
+    return keyframed([t[i] for i in idx], [bezier(r[i].tolist()) for i in idx], wrap=True)
 
 
 def _color_style(build, ty, rgba, **extra):
@@ -206,7 +221,7 @@ def build_lottie(clip, tracks, *, width, height, tolerance=None, grow_px=1.0, ba
     keyframes : int
         Number of keyframes written.
     """
-    build = LottieBuild(frames, tolerance)
+    build = LottieBuild(frames, tolerance, clip.loop)
     for track in reversed(tracks):  # Lottie lists the top layer first
         if track.textured:
             build.layers.extend(textured_layers(build, track, clip.rig, grow_px, base_dir))
