@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import base64
 import io
+from functools import lru_cache
 
 import numpy as np
 from PIL import Image as PILImage
@@ -23,7 +24,8 @@ from nwaymorph_fmt.model import (
 )
 from nwaymorph_fmt.solve.frame import Frame, PartFrame
 
-__all__ = ["Clip", "grid_mesh", "vector_clip", "textured_clip", "texture_images", "rotation", "solved"]
+__all__ = ["Clip", "grid_mesh", "vector_clip", "textured_clip", "texture_images", "rotation", "solved", "shared_clip",
+           "shared_reference"]
 
 
 def rotation(theta):
@@ -143,3 +145,18 @@ def solved(clip):
 
     frames = Interpolator(clip.rig).frames(clip.points)
     return Clip(clip.rig, clip.path_id, clip.fps, clip.loop, clip.times, clip.points, frames)
+
+
+@lru_cache(maxsize=None)
+def shared_clip(kind):
+    """The default ``vector`` or ``textured`` clip, built once per test run (never mutate it)."""
+    return {"vector": vector_clip, "textured": textured_clip}[kind]()
+
+
+@lru_cache(maxsize=None)
+def shared_reference(kind, f):
+    """Closed-form reference image of frame ``f`` of ``shared_clip(kind)`` at 200 x 200, cached."""
+    from .lottie_svg_reference import reference_frame
+
+    tex = {f"tex{i}": im for i, im in enumerate(texture_images())}
+    return reference_frame(shared_clip(kind), f, (200, 200), ss=3, textures=tex)

@@ -24,7 +24,14 @@ from nwaymorph_fmt.formats.lottie_export import (
     lottie_document,
 )
 
-from .lottie_svg_clips import solved, texture_images, textured_clip, vector_clip
+from .lottie_svg_clips import (
+    shared_clip,
+    shared_reference,
+    solved,
+    texture_images,
+    textured_clip,
+    vector_clip,
+)
 from .lottie_svg_players import lottie_frames
 from .lottie_svg_reference import compare, reference_frame, winding_coverage
 
@@ -49,15 +56,12 @@ def assert_valid(doc):
     assert not errors, str(jsonschema.exceptions.best_match(errors))
 
 
-@lru_cache(maxsize=None)
 def _clip(kind):
-    return {"vector": vector_clip, "textured": textured_clip}[kind]()
+    return shared_clip(kind)
 
 
-@lru_cache(maxsize=None)
 def _reference(kind, f):
-    tex = {f"tex{i}": im for i, im in enumerate(texture_images())}
-    return reference_frame(_clip(kind), f, SIZE, ss=3, textures=tex)
+    return shared_reference(kind, f)
 
 
 @lru_cache(maxsize=None)
@@ -230,7 +234,7 @@ def test_frame_sequence_mode_plays_the_rendered_frames(monkeypatch):
 
     def fake_render(rig, frame, size):
         i = clip.frames.index(frame)
-        pre = reference_frame(clip, i, size, ss=2)
+        pre = shared_reference("vector", i)
         a = pre[..., 3:]
         rgba = np.concatenate([np.where(a > 0, pre[..., :3] / np.maximum(a, 1e-9), 0), a], axis=-1)
         rendered[i] = np.round(255 * rgba).astype(np.uint8)

@@ -19,9 +19,14 @@ from nwaymorph_fmt.formats.svg_anim_export import (
     svg_document,
 )
 
-from .lottie_svg_clips import texture_images, textured_clip, vector_clip
+from .lottie_svg_clips import (
+    shared_clip,
+    shared_reference,
+    textured_clip,
+    vector_clip,
+)
 from .lottie_svg_players import resvg_rgba
-from .lottie_svg_reference import compare, reference_frame
+from .lottie_svg_reference import compare
 from .lottie_svg_smil import freeze, signature
 
 SVG = "{http://www.w3.org/2000/svg}"
@@ -29,9 +34,8 @@ SIZE = (200, 200)
 MAD, OFF = 6.0, 0.04
 
 
-@lru_cache(maxsize=None)
 def _clip(kind):
-    return {"vector": vector_clip, "textured": textured_clip}[kind]()
+    return shared_clip(kind)
 
 
 @lru_cache(maxsize=None)
@@ -39,10 +43,8 @@ def _svg(kind, tolerance=None):
     return svg_document(_clip(kind), SvgAnimOptions(tolerance=tolerance))
 
 
-@lru_cache(maxsize=None)
 def _reference(kind, f):
-    tex = {f"tex{i}": im for i, im in enumerate(texture_images())}
-    return reference_frame(_clip(kind), f, SIZE, ss=3, textures=tex)
+    return shared_reference(kind, f)
 
 
 def _animations(data):

@@ -10,7 +10,6 @@ This is the check that browsers interpolate our ``d`` values and compose the
 from __future__ import annotations
 
 import io
-from functools import lru_cache
 
 import numpy as np
 import pytest
@@ -19,8 +18,11 @@ from PIL import Image
 from nwaymorph_fmt.formats.svg_anim_export import svg_document
 from nwaymorph_fmt.render import render_frame
 
-from .lottie_svg_clips import texture_images, textured_clip, vector_clip
-from .lottie_svg_reference import compare, reference_frame
+from .lottie_svg_clips import (
+    shared_clip,
+    shared_reference,
+)
+from .lottie_svg_reference import compare
 
 CHROMIUM = "/usr/bin/chromium"
 FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update",
@@ -41,9 +43,8 @@ def page():
             browser.close()
 
 
-@lru_cache(maxsize=None)
 def _clip(kind):
-    return {"vector": vector_clip, "textured": textured_clip}[kind]()
+    return shared_clip(kind)
 
 
 def _shot(page, t):
@@ -62,12 +63,11 @@ def test_chromium_plays_the_frames(page, kind, tmp_path):
     path = tmp_path / f"{kind}.svg"
     path.write_bytes(svg_document(clip))
     page.goto(path.as_uri())
-    tex = {f"tex{i}": im for i, im in enumerate(texture_images())}
     for f in (0, len(clip.frames) // 2, len(clip.frames) - 1):
         # a hair after the frame time: discrete keys switch at their (rounded) key time
         img = _shot(page, f / clip.fps + 1e-4)
         assert img.shape[:2] == SIZE[::-1]
-        mad, off = compare(img, reference_frame(clip, f, SIZE, ss=3, textures=tex))
+        mad, off = compare(img, shared_reference(kind, f))
         assert mad < MAD and off < OFF, (kind, f, mad, off)
         mad, off = compare(img, render_frame(clip.rig, clip.frames[f], size=SIZE))
         assert mad < MAD and off < OFF, ("renderer", kind, f, mad, off)
