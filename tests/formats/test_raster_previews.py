@@ -2,11 +2,11 @@
 
 import io
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
-from PIL import Image as PILImage
-from PIL import ImageSequence
+from PIL import Image as PILImage, ImageSequence
 
 from nwaymorph_fmt.anim import bake
 from nwaymorph_fmt.errors import ExportError

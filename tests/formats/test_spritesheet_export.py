@@ -12,11 +12,7 @@ from PIL import Image as PILImage
 from nwaymorph_fmt.anim import bake
 from nwaymorph_fmt.errors import ExportError
 from nwaymorph_fmt.formats import registry
-from nwaymorph_fmt.formats.spritesheet_export import (
-    SpritesheetOptions,
-    shelf_pack,
-    trim_box,
-)
+from nwaymorph_fmt.formats.spritesheet_export import SpritesheetOptions, shelf_pack, trim_box
 from nwaymorph_fmt.render import Renderer
 from nwaymorph_fmt.render.samples import TwoPoseBlend, grid_rig
 
