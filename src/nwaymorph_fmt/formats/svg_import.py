@@ -1,0 +1,584 @@
+"""Inkscape / SVG importer: layers become poses, closed shapes become parts.
+
+Reads SVG 1.1 / SVG 2 documents (https://www.w3.org/TR/SVG2/) as written by Inkscape
+(https://inkscape.org/, layers are ``<g inkscape:groupmode="layer">``) into a
+:class:`~nwaymorph_fmt.formats.drawing.Drawing`; see ``docs/import.md`` for the rules.
+
+- Every visible top-level layer is a pose; a document without layers is one pose. Hidden layers
+  are skipped with a note.
+- Every closed ``path``, ``rect``, ``circle``, ``ellipse``, ``polygon`` (and closed ``polyline``)
+  in a layer is a part; group and element transforms are composed; curves and arcs are
+  flattened so that no curve point is farther than ``tolerance`` from the polyline.
+- Fill, stroke, stroke width, their opacities and the element / group opacity are read from
+  ``style`` attributes and presentation attributes, with CSS inheritance.
+- Our attributes live in the namespace ``urn:nwaymorph:rig:1`` (prefix ``nwaymorph``):
+  ``nwaymorph:pose`` and ``nwaymorph:position="u,v"`` on a layer, ``nwaymorph:part`` on a shape,
+  ``nwaymorph:marker="label"`` on a small circle marking a corresponding boundary point.
+
+Security: the XML is parsed by lxml with entity resolution, DTD loading and network access
+off; documents declaring entities are refused; no ``href`` is ever followed outside the
+document (``<use>`` and ``<image>`` are skipped with a note).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import svgelements as se
+from lxml import etree
+
+from ..errors import DrawingImportError, LimitError, ParseError, UnsafeInputError
+from ..model import Canvas, PoseSource, Style
+from ._outline import (
+    arc_pieces, bezier_pieces, clean_loop, first_crossing, point_in_polygon, signed_area, snap_to_outline,
+)
+from .drawing import Drawing, DrawnPart, DrawnPose, Marker, merge_drawings
+
+__all__ = ["NWAYMORPH_NS", "SvgImportOptions", "SvgImporter", "read_svg"]
+
+NWAYMORPH_NS = "urn:nwaymorph:rig:1"
+SVG_NS = "http://www.w3.org/2000/svg"
+INKSCAPE_NS = "http://www.inkscape.org/namespaces/inkscape"
+XLINK_NS = "http://www.w3.org/1999/xlink"
+
+_GROUPMODE = f"{{{INKSCAPE_NS}}}groupmode"
+_LABEL = f"{{{INKSCAPE_NS}}}label"
+_NWM = f"{{{NWAYMORPH_NS}}}"
+
+_SHAPES = {"path", "rect", "circle", "ellipse", "polygon", "polyline", "line"}
+_CONTAINERS = {"g", "a", "switch"}
+_SILENT = {"defs", "metadata", "title", "desc", "style", "script", "clipPath", "mask", "symbol",
+           "marker", "pattern", "linearGradient", "radialGradient", "filter"}
+_INHERITED = {"fill", "fill-opacity", "stroke", "stroke-opacity", "stroke-width", "visibility",
+              "fill-rule", "color"}
+_PROPERTIES = _INHERITED | {"opacity", "display", "stop-color", "stop-opacity"}
+
+
+@dataclass(frozen=True, slots=True)
+class SvgImportOptions:
+    """Options of the SVG importer.
+
+    Attributes
+    ----------
+    tolerance : float
+        Largest distance, in user units, between a curve and its flattened polyline (> 0).
+    max_bytes : int
+        Largest file accepted (bytes).
+    """
+
+    tolerance: float = 0.25
+    max_bytes: int = 64 * 1024 * 1024
+
+
+class _Context:
+    """Per-file state of one import: source name, document, notes, tolerance."""
+
+    def __init__(self, source, root, options):
+        self.source = source
+        self.root = root
+        self.tol = float(options.tolerance)
+        self.notes: list[str] = []
+        self.ids = {el.get("id"): el for el in root.iter() if isinstance(el.tag, str) and el.get("id")}
+
+    def error(self, message, element=None, code="IMPORT_ERROR", cls=DrawingImportError):
+        line = element.sourceline if element is not None else None
+        return cls(message, source=self.source, line=line, code=code)
+
+
+def _local(el):
+    tag = el.tag
+    if not isinstance(tag, str):
+        return None
+    if tag.startswith(f"{{{SVG_NS}}}"):
+        return tag[len(SVG_NS) + 2:]
+    return None if tag.startswith("{") else tag
+
+
+def _describe(el):
+    return el.get("id") or f"<{_local(el)}> at line {el.sourceline}"
+
+
+# --------------------------------------------------------------------------- parsing
+
+
+_ENTITY = re.compile(rb"<!ENTITY", re.IGNORECASE)
+
+
+def _parse(data: bytes, source):
+    """Parse ``data`` with a hardened lxml parser; refuse entity declarations."""
+    m = _ENTITY.search(data)
+    if m:
+        line = data.count(b"\n", 0, m.start()) + 1
+        raise UnsafeInputError("the document declares XML entities; they are refused (XXE, billion laughs)",
+                               source=source, line=line)
+    parser = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False, huge_tree=False,
+                             dtd_validation=False, remove_pis=True)
+    try:
+        root = etree.fromstring(data, parser)
+    except etree.XMLSyntaxError as exc:
+        line, col = exc.position if exc.position else (None, None)
+        raise ParseError(f"not well-formed XML: {exc.msg}", source=source, line=line, column=col) from None
+    dtd = root.getroottree().docinfo.internalDTD
+    if dtd is not None and any(True for _ in dtd.iterentities()):
+        raise UnsafeInputError("the document declares XML entities; they are refused", source=source)
+    if _local(root) != "svg":
+        raise DrawingImportError(f"the root element is <{etree.QName(root).localname}>, not <svg>",
+                                 source=source, line=root.sourceline, code="NOT_SVG")
+    return root
+
+
+def _read_bytes(source, max_bytes):
+    if isinstance(source, (bytes, bytearray)):
+        data, name = bytes(source), "<bytes>"
+    elif hasattr(source, "read"):
+        data, name = source.read(max_bytes + 1), getattr(source, "name", "<stream>")
+    else:
+        name = os.fspath(source)
+        try:
+            with open(name, "rb") as fh:
+                data = fh.read(max_bytes + 1)
+        except OSError as exc:
+            raise DrawingImportError(f"cannot read: {exc.strerror or exc}", source=name, code="READ_ERROR") from None
+    if len(data) > max_bytes:
+        raise LimitError(f"file is larger than the limit of {max_bytes} bytes", source=str(name))
+    return data, str(name)
+
+
+# --------------------------------------------------------------------------- style
+
+
+def _declarations(el):
+    """Presentation attributes overridden by the ``style`` attribute."""
+    out = {k: el.get(k).strip() for k in _PROPERTIES if el.get(k) is not None}
+    for item in (el.get("style") or "").split(";"):
+        if ":" in item:
+            key, value = item.split(":", 1)
+            key = key.strip().lower()
+            if key in _PROPERTIES:
+                out[key] = value.replace("!important", "").strip()
+    return out
+
+
+def _number(text, default=1.0):
+    try:
+        value = float(text.strip().rstrip("%")) / (100.0 if text.strip().endswith("%") else 1.0)
+    except (AttributeError, ValueError):
+        return default
+    return min(max(value, 0.0), 1.0)
+
+
+def _color(text):
+    c = se.Color(text)
+    if c.value is None:
+        return None
+    return (c.red / 255.0, c.green / 255.0, c.blue / 255.0, c.alpha / 255.0)
+
+
+def _gradient_color(ctx, ref, depth=0):
+    """The first stop colour of an in-document gradient (followed through ``href="#id"`` only)."""
+    el = ctx.ids.get(ref)
+    if el is None or depth > 8:
+        return None
+    for stop in el:
+        if _local(stop) == "stop":
+            d = _declarations(stop)
+            rgba = _color(d.get("stop-color", "black"))
+            if rgba is not None:
+                return (*rgba[:3], rgba[3] * _number(d.get("stop-opacity", "1")))
+    href = el.get(f"{{{XLINK_NS}}}href") or el.get("href") or ""
+    return _gradient_color(ctx, href[1:], depth + 1) if href.startswith("#") else None
+
+
+def _paint(ctx, value, computed, el):
+    if value is None or value == "none":
+        return None
+    if value == "currentColor":
+        value = computed.get("color", "black")
+    if value.startswith("url("):
+        ref, _, fallback = value[4:].partition(")")
+        ref = ref.strip().strip("'\"")
+        rgba = _gradient_color(ctx, ref[1:]) if ref.startswith("#") else None
+        if rgba is None and fallback.strip():
+            return _paint(ctx, fallback.strip(), computed, el)
+        ctx.notes.append(f"element {_describe(el)}: paint {value!r} drawn as its first gradient stop colour")
+        return rgba
+    return _color(value)
+
+
+def _style(ctx, computed, opacity, scale, el):
+    fill = _paint(ctx, computed.get("fill", "black"), computed, el)
+    stroke = _paint(ctx, computed.get("stroke", "none"), computed, el)
+    if fill is not None:
+        fill = (*fill[:3], fill[3] * _number(computed.get("fill-opacity", "1")))
+    if stroke is not None:
+        stroke = (*stroke[:3], stroke[3] * _number(computed.get("stroke-opacity", "1")))
+    width = _length(ctx, computed.get("stroke-width", "1"), el, "stroke-width")
+    return Style(fill=fill, stroke=stroke, stroke_width=width * scale, opacity=opacity)
+
+
+def _hidden(decl):
+    return decl.get("display") == "none" or decl.get("visibility") in ("hidden", "collapse")
+
+
+# --------------------------------------------------------------------------- geometry
+
+
+def _length(ctx, text, el, attr, default=0.0):
+    if text is None:
+        return default
+    try:
+        value = se.Length(text.strip()).value(ppi=96.0)
+        return float(value)
+    except (TypeError, ValueError):
+        raise ctx.error(f"element {_describe(el)}: cannot read {attr}={text!r} as a length (percentages "
+                        "and font-relative units are not supported)", el, "BAD_ATTRIBUTE") from None
+
+
+def _matrix(ctx, el):
+    text = el.get("transform")
+    if not text:
+        return np.eye(3)
+    try:
+        m = se.Matrix(text)
+    except (ValueError, IndexError):
+        raise ctx.error(f"element {_describe(el)}: cannot read transform={text!r}", el, "BAD_ATTRIBUTE") from None
+    return np.array([[m.a, m.c, m.e], [m.b, m.d, m.f], [0.0, 0.0, 1.0]])
+
+
+def _numbers(text):
+    return [float(t) for t in re.split(r"[\s,]+", (text or "").strip()) if t]
+
+
+def _svg_path(ctx, el, tag):
+    """The element's geometry as an (untransformed) svgelements Path."""
+    g = lambda name: _length(ctx, el.get(name), el, name)  # noqa: E731
+    try:
+        if tag == "path":
+            return se.Path(el.get("d") or "")
+        if tag == "rect":
+            rx, ry = el.get("rx"), el.get("ry")
+            rx = g("rx") if rx is not None else (g("ry") if ry is not None else 0.0)
+            ry = g("ry") if ry is not None else rx
+            return se.Path(se.Rect(g("x"), g("y"), g("width"), g("height"), rx, ry))
+        if tag == "circle":
+            return se.Path(se.Circle(g("cx"), g("cy"), g("r")))
+        if tag == "ellipse":
+            return se.Path(se.Ellipse(g("cx"), g("cy"), g("rx"), g("ry")))
+        pts = _numbers(el.get("points"))
+        if tag == "line":
+            pts = [g("x1"), g("y1"), g("x2"), g("y2")]
+        path = se.Path()
+        for k in range(0, len(pts) - 1, 2):
+            (path.line if k else path.move)((pts[k], pts[k + 1]))
+        if tag == "polygon":
+            path.closed()
+        return path
+    except (ValueError, IndexError, TypeError) as exc:
+        raise ctx.error(f"element {_describe(el)}: cannot read the <{tag}> geometry ({exc or 'syntax error'})",
+                        el, "BAD_GEOMETRY") from None
+
+
+def _flatten(path, tol):
+    """Subpaths of a transformed, reified Path as ``(points, closed)`` polylines."""
+    loops, cur = [], None
+    for seg in path:
+        if isinstance(seg, se.Move):
+            if cur:
+                loops.append((cur, False))
+            cur = [(seg.end.x, seg.end.y)]
+            continue
+        if isinstance(seg, se.Close):
+            if cur:
+                loops.append((cur, True))
+            cur = None
+            continue
+        if cur is None:
+            cur = [(seg.start.x, seg.start.y)]
+        if isinstance(seg, se.Line):
+            cur.append((seg.end.x, seg.end.y))
+            continue
+        if isinstance(seg, se.CubicBezier):
+            n = bezier_pieces([seg.start, seg.control1, seg.control2, seg.end], tol)
+        elif isinstance(seg, se.QuadraticBezier):
+            n = bezier_pieces([seg.start, seg.control, seg.end], tol)
+        elif isinstance(seg, se.Arc):
+            n = arc_pieces(max(seg.rx, seg.ry), seg.sweep, tol)
+        else:
+            n = 1
+        cur.extend(map(tuple, seg.npoint(np.linspace(0.0, 1.0, n + 1)[1:])))
+    if cur:
+        loops.append((cur, False))
+    return loops
+
+
+def _loops(ctx, el, matrix, where):
+    """Outer outline and holes of a shape element, in canvas coordinates."""
+    tag = _local(el)
+    path = _svg_path(ctx, el, tag)
+    a, c, e, b, d, f = matrix[0, 0], matrix[0, 1], matrix[0, 2], matrix[1, 0], matrix[1, 1], matrix[1, 2]
+    path = path * se.Matrix(a, b, c, d, e, f)
+    path.reify()
+    eps = ctx.tol * 1e-3
+    loops = []
+    for points, closed in _flatten(path, ctx.tol):
+        p = np.asarray(points, dtype=np.float64)
+        if len(p) < 2:
+            continue  # a lone moveto draws nothing
+        if not closed and np.hypot(*(p[-1] - p[0])) > max(eps, 1e-9):
+            raise ctx.error(f"{where}, element {_describe(el)}: open path (its end {tuple(np.round(p[-1], 3))} "
+                            f"does not join its start {tuple(np.round(p[0], 3))}); close it (Z)", el, "OPEN_PATH")
+        q = clean_loop(p, eps)
+        if len(q) < 3 or abs(signed_area(q)) <= eps * eps:
+            raise ctx.error(f"{where}, element {_describe(el)}: degenerate outline (no area)", el, "DEGENERATE")
+        loops.append(q)
+    if not loops:
+        raise ctx.error(f"{where}, element {_describe(el)}: empty shape", el, "DEGENERATE")
+    loops.sort(key=lambda q: -abs(signed_area(q)))
+    outer, holes = loops[0], loops[1:]
+    nonzero = _declarations(el).get("fill-rule", "nonzero") != "evenodd"
+    for h in holes:
+        if not point_in_polygon(h[0], outer):
+            raise ctx.error(f"{where}, element {_describe(el)}: the path has separate closed pieces; a part is "
+                            "one outline with optional holes (Path > Break Apart)", el, "MULTIPLE_OUTLINES")
+        if nonzero and np.sign(signed_area(h)) == np.sign(signed_area(outer)):
+            raise ctx.error(f"{where}, element {_describe(el)}: an inner subpath runs the same way as the outline, "
+                            "so under fill-rule nonzero it is not a hole (reverse it or use evenodd)",
+                            el, "BAD_HOLE")
+        if any(point_in_polygon(h[0], other) for other in holes if other is not h):
+            raise ctx.error(f"{where}, element {_describe(el)}: a hole inside a hole is not supported", el, "BAD_HOLE")
+    hit = first_crossing([outer, *holes])
+    if hit is not None:
+        x, y = hit[2]
+        raise ctx.error(f"{where}, element {_describe(el)}: self-intersecting outline near ({x:.3f}, {y:.3f})",
+                        el, "SELF_INTERSECTION")
+    return outer, holes
+
+
+# --------------------------------------------------------------------------- layers
+
+
+class _Layer:
+    """Collects the parts and markers of one pose while walking its elements."""
+
+    def __init__(self, ctx, where):
+        self.ctx, self.where = ctx, where
+        self.parts: list[DrawnPart] = []
+        self.markers: list[tuple] = []  # (label, centre, radius, part hint, element)
+
+    def walk(self, el, matrix, inherited, opacity):
+        tag = _local(el)
+        if tag is None or tag in _SILENT:
+            return
+        decl = _declarations(el)
+        if _hidden(decl):
+            if tag in _CONTAINERS or tag in _SHAPES:
+                self.ctx.notes.append(f"{self.where}: hidden element {_describe(el)} skipped")
+            return
+        computed = {**{k: v for k, v in inherited.items() if k in _INHERITED}, **decl}
+        opacity *= _number(decl.get("opacity", "1"))
+        matrix = matrix @ _matrix(self.ctx, el)
+        if tag in _CONTAINERS:
+            for child in el:
+                self.walk(child, matrix, computed, opacity)
+        elif tag in _SHAPES:
+            self.shape(el, tag, matrix, computed, opacity)
+        else:
+            self.ctx.notes.append(f"{self.where}: <{tag}> {_describe(el)} skipped (only closed shapes are parts)")
+
+    def shape(self, el, tag, matrix, computed, opacity):
+        label = el.get(_LABEL)
+        marker = el.get(f"{_NWM}marker")
+        if marker is None and label and label.startswith("marker:"):
+            marker = label[len("marker:"):]
+        if marker is not None:
+            if tag not in ("circle", "ellipse"):
+                raise self.ctx.error(f"{self.where}, element {_describe(el)}: a marker must be a circle", el,
+                                     "BAD_MARKER")
+            centre = matrix @ [_length(self.ctx, el.get("cx"), el, "cx"), _length(self.ctx, el.get("cy"), el, "cy"), 1]
+            r = _length(self.ctx, el.get("r") or el.get("rx"), el, "r")
+            self.markers.append((marker.strip(), centre[:2], r * math.sqrt(abs(np.linalg.det(matrix[:2, :2]))),
+                                 el.get(f"{_NWM}part"), el))
+            return
+        outer, holes = _loops(self.ctx, el, matrix, self.where)
+        scale = math.sqrt(abs(np.linalg.det(matrix[:2, :2])))
+        self.parts.append(DrawnPart(
+            outline=outer, holes=holes, style=_style(self.ctx, computed, opacity, scale, el),
+            source=el.get("id"), label=label, part_key=el.get(f"{_NWM}part"), line=el.sourceline))
+
+    def snap_markers(self):
+        seen = {}
+        for label, centre, radius, hint, el in self.markers:
+            if label in seen:
+                raise self.ctx.error(f"{self.where}: marker {label!r} appears twice ({_describe(seen[label])} and "
+                                     f"{_describe(el)})", el, "BAD_MARKER")
+            seen[label] = el
+            part = self._marker_part(centre, hint, el)
+            outline, index, dist = snap_to_outline(part.outline, centre, self.ctx.tol * 1e-3)
+            if dist > radius + self.ctx.tol:
+                raise self.ctx.error(f"{self.where}: marker {label!r} ({_describe(el)}) does not touch an outline "
+                                     f"(nearest is {dist:.3f} away)", el, "BAD_MARKER")
+            if len(outline) > len(part.outline):
+                for m in part.markers:
+                    if m.index >= index:
+                        m.index += 1
+            elif any(m.index == index for m in part.markers):
+                raise self.ctx.error(f"{self.where}: marker {label!r} snaps to the same point as another",
+                                     el, "BAD_MARKER")
+            part.outline = outline
+            part.markers.append(Marker(label=label, index=index, source=el.get("id")))
+
+    def _marker_part(self, centre, hint, el):
+        if not self.parts:
+            raise self.ctx.error(f"{self.where}: marker {_describe(el)} but no shape to put it on", el, "BAD_MARKER")
+        if hint is not None:
+            for part in self.parts:
+                if hint in (part.part_key, part.label, part.source):
+                    return part
+            raise self.ctx.error(f"{self.where}: marker {_describe(el)} names part {hint!r}, which is not in "
+                                 "this layer", el, "BAD_MARKER")
+        return min(self.parts, key=lambda p: snap_to_outline(p.outline, centre, 0.0)[2])
+
+
+def _position(ctx, el, where):
+    text = el.get(f"{_NWM}position")
+    if text is None:
+        return None
+    values = _numbers(text.replace(";", " ")) if re.fullmatch(r"[\s,;0-9eE.+-]+", text) else []
+    if len(values) != 2 or not all(math.isfinite(v) for v in values):
+        raise ctx.error(f"{where}: nwaymorph:position={text!r} is not 'u,v'", el, "BAD_ATTRIBUTE")
+    return (values[0], values[1])
+
+
+def _top_layers(root):
+    """Top-level layers with their ancestors' transform, and whether an ancestor hides them."""
+    out = []
+
+    def visit(el, matrix, hidden):
+        for child in el:
+            tag = _local(child)
+            if tag not in ("g", "a", "switch"):
+                continue
+            decl = _declarations(child)
+            if child.get(_GROUPMODE) == "layer":
+                out.append((child, matrix, hidden or _hidden(decl)))
+            else:
+                visit(child, matrix, hidden or _hidden(decl))
+
+    visit(root, np.eye(3), False)
+    return out
+
+
+def _holds_shapes_outside_layers(el):
+    tag = _local(el)
+    if tag in _SHAPES:
+        return True
+    if tag not in _CONTAINERS or el.get(_GROUPMODE) == "layer":
+        return False
+    return not any(g.get(_GROUPMODE) == "layer" for g in el.iter(f"{{{SVG_NS}}}g"))
+
+
+def _canvas(ctx, root):
+    box = _numbers(root.get("viewBox"))
+    if len(box) == 4 and box[2] > 0 and box[3] > 0:
+        return Canvas(width=box[2], height=box[3])
+    w, h = root.get("width"), root.get("height")
+    try:
+        return Canvas(width=_length(ctx, w, root, "width", 512.0), height=_length(ctx, h, root, "height", 512.0))
+    except DrawingImportError:
+        return Canvas()
+
+
+def _pose(ctx, el, matrix, name, layer_id, stem):
+    where = f"layer {name!r}" if layer_id is not None else f"document {stem!r}"
+    layer = _Layer(ctx, where)
+    if el is ctx.root:
+        for child in el:
+            layer.walk(child, matrix, {}, 1.0)
+    else:
+        layer.walk(el, matrix, {}, 1.0)
+    if not layer.parts:
+        raise ctx.error(f"{where} has no closed shapes", el, "EMPTY_LAYER")
+    layer.snap_markers()
+    explicit = el.get(f"{_NWM}pose")
+    return DrawnPose(id=explicit or name, name=name, position=_position(ctx, el, where),
+                     source=PoseSource(file=ctx.source, layer=layer_id), parts=layer.parts,
+                     explicit_id=explicit is not None)
+
+
+def read_svg(source, options: SvgImportOptions | None = None, *, finish: bool = True) -> Drawing:
+    """Read an SVG document into a :class:`~nwaymorph_fmt.formats.drawing.Drawing`.
+
+    Parameters
+    ----------
+    source : str, path-like, bytes or binary file
+    options : SvgImportOptions, optional
+    finish : bool
+        Match parts across poses and check markers (``False`` when the caller merges several
+        files first).
+
+    Returns
+    -------
+    Drawing
+        Poses in document order.
+
+    Raises
+    ------
+    ParseError
+        Not well-formed XML (with line and column).
+    UnsafeInputError
+        The document declares entities.
+    LimitError
+        The file is too large.
+    DrawingImportError
+        Not an SVG; no visible layer; an empty layer, open path, degenerate or self-intersecting
+        outline, bad attribute or marker (naming the layer and element id, with the line).
+    """
+    options = options or SvgImportOptions()
+    if not options.tolerance > 0:
+        raise DrawingImportError(f"tolerance must be > 0, not {options.tolerance}", code="BAD_OPTION")
+    data, name = _read_bytes(source, options.max_bytes)
+    root = _parse(data, name)
+    ctx = _Context(name, root, options)
+    stem = Path(name).stem
+    layers = _top_layers(root)
+    poses = []
+    if not layers and not _hidden(_declarations(root)):
+        poses.append(_pose(ctx, root, np.eye(3), stem, None, stem))
+    for el, matrix, hidden in layers:
+        label = el.get(_LABEL) or el.get("id") or f"layer{len(poses) + 1}"
+        if hidden:
+            ctx.notes.append(f"{name}: hidden layer {label!r} skipped")
+            continue
+        poses.append(_pose(ctx, el, matrix, label, el.get("id") or label, stem))
+    stray = [c for c in root if layers and _holds_shapes_outside_layers(c)]
+    if stray:
+        ctx.notes.append(f"{name}: {len(stray)} element(s) outside any layer ignored")
+    if not poses:
+        raise DrawingImportError("no visible layer with shapes", source=name, code="EMPTY_DOCUMENT")
+    drawing = Drawing(poses=poses, canvas=_canvas(ctx, root), notes=ctx.notes)
+    return merge_drawings([drawing]) if finish else drawing
+
+
+class SvgImporter:
+    """The ``svg`` importer plugin (entry point ``nwaymorph_fmt.importers``)."""
+
+    id = "svg"
+    name = "Inkscape / SVG drawing"
+    extensions = (".svg",)
+    media_type = "image/svg+xml"
+    Options = SvgImportOptions
+
+    @staticmethod
+    def sniff(prefix: bytes) -> bool:
+        """Whether ``prefix`` (the first bytes of a file) looks like SVG."""
+        return b"<svg" in prefix[:4096]
+
+    def read_drawing(self, source, options: SvgImportOptions | None = None, *, finish: bool = True) -> Drawing:
+        """See :func:`read_svg`."""
+        return read_svg(source, options, finish=finish)
+
