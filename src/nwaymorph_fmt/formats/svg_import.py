@@ -83,10 +83,14 @@ class _Context:
         self.root = root
         self.tol = float(options.tolerance)
         self.notes: list[str] = []
+        self.where = ""  # the layer being read, for messages
         self.ids = {el.get("id"): el for el in root.iter() if isinstance(el.tag, str) and el.get("id")}
 
-    def error(self, message, element=None, code="IMPORT_ERROR", cls=DrawingImportError):
-        line = element.sourceline if element is not None else None
+    def error(self, message, element=None, code="IMPORT_ERROR", cls=DrawingImportError, line=None):
+        """A located error; with ``element``, the message starts with the layer and element id."""
+        line = element.sourceline if element is not None else line
+        if element is not None:
+            message = f"{self.where + ', ' if self.where else ''}element {_describe(element)}: {message}"
         return cls(message, source=self.source, line=line, code=code)
 
 
@@ -107,6 +111,13 @@ def _describe(el):
 
 
 _ENTITY = re.compile(rb"<!ENTITY", re.IGNORECASE)
+# the SVG DTDs named in standard DOCTYPEs; never loaded (load_dtd=False, no_network=True)
+_W3C_DTDS = {
+    "http://www.w3.org/Graphics/SVG/1.1/DTD/svg11.dtd",
+    "http://www.w3.org/TR/2001/REC-SVG-20010904/DTD/svg10.dtd",
+    "http://www.w3.org/Graphics/SVG/1.1/DTD/svg11-basic.dtd",
+    "http://www.w3.org/Graphics/SVG/1.1/DTD/svg11-tiny.dtd",
+}
 
 
 def _parse(data: bytes, source):
@@ -123,9 +134,16 @@ def _parse(data: bytes, source):
     except etree.XMLSyntaxError as exc:
         line, col = exc.position if exc.position else (None, None)
         raise ParseError(f"not well-formed XML: {exc.msg}", source=source, line=line, column=col) from None
-    dtd = root.getroottree().docinfo.internalDTD
+    docinfo = root.getroottree().docinfo
+    dtd = docinfo.internalDTD
     if dtd is not None and any(True for _ in dtd.iterentities()):
         raise UnsafeInputError("the document declares XML entities; they are refused", source=source)
+    if docinfo.system_url and docinfo.system_url not in _W3C_DTDS:
+        raise UnsafeInputError(f"the document refers to an external DTD ({docinfo.system_url}); it is refused",
+                               source=source, line=1)
+    for ref in root.iter(etree.Entity):
+        raise UnsafeInputError(f"entity reference {ref.text} is refused (entities are never expanded)",
+                               source=source, line=ref.sourceline)
     if _local(root) != "svg":
         raise DrawingImportError(f"the root element is <{etree.QName(root).localname}>, not <svg>",
                                  source=source, line=root.sourceline, code="NOT_SVG")
@@ -205,7 +223,7 @@ def _paint(ctx, value, computed, el):
         rgba = _gradient_color(ctx, ref[1:]) if ref.startswith("#") else None
         if rgba is None and fallback.strip():
             return _paint(ctx, fallback.strip(), computed, el)
-        ctx.notes.append(f"element {_describe(el)}: paint {value!r} drawn as its first gradient stop colour")
+        ctx.notes.append(f"paint {value!r} drawn as its first gradient stop colour")
         return rgba
     return _color(value)
 
@@ -235,7 +253,7 @@ def _length(ctx, text, el, attr, default=0.0):
         value = se.Length(text.strip()).value(ppi=96.0)
         return float(value)
     except (TypeError, ValueError):
-        raise ctx.error(f"element {_describe(el)}: cannot read {attr}={text!r} as a length (percentages "
+        raise ctx.error(f"cannot read {attr}={text!r} as a length (percentages "
                         "and font-relative units are not supported)", el, "BAD_ATTRIBUTE") from None
 
 
@@ -246,7 +264,7 @@ def _matrix(ctx, el):
     try:
         m = se.Matrix(text)
     except (ValueError, IndexError):
-        raise ctx.error(f"element {_describe(el)}: cannot read transform={text!r}", el, "BAD_ATTRIBUTE") from None
+        raise ctx.error(f"cannot read transform={text!r}", el, "BAD_ATTRIBUTE") from None
     return np.array([[m.a, m.c, m.e], [m.b, m.d, m.f], [0.0, 0.0, 1.0]])
 
 
@@ -279,7 +297,7 @@ def _svg_path(ctx, el, tag):
             path.closed()
         return path
     except (ValueError, IndexError, TypeError) as exc:
-        raise ctx.error(f"element {_describe(el)}: cannot read the <{tag}> geometry ({exc or 'syntax error'})",
+        raise ctx.error(f"cannot read the <{tag}> geometry ({exc or 'syntax error'})",
                         el, "BAD_GEOMETRY") from None
 
 
@@ -330,31 +348,34 @@ def _loops(ctx, el, matrix, where):
         if len(p) < 2:
             continue  # a lone moveto draws nothing
         if not closed and np.hypot(*(p[-1] - p[0])) > max(eps, 1e-9):
-            raise ctx.error(f"{where}, element {_describe(el)}: open path (its end {tuple(np.round(p[-1], 3))} "
+            raise ctx.error(f"open path (its end {tuple(np.round(p[-1], 3))} "
                             f"does not join its start {tuple(np.round(p[0], 3))}); close it (Z)", el, "OPEN_PATH")
         q = clean_loop(p, eps)
+        if len(q) >= 3 and abs(signed_area(q)) <= eps * eps and first_crossing([q]) is not None:
+            loops = [q]  # a figure eight has no net area: report the crossing, not degeneracy
+            break
         if len(q) < 3 or abs(signed_area(q)) <= eps * eps:
-            raise ctx.error(f"{where}, element {_describe(el)}: degenerate outline (no area)", el, "DEGENERATE")
+            raise ctx.error("degenerate outline (no area)", el, "DEGENERATE")
         loops.append(q)
     if not loops:
-        raise ctx.error(f"{where}, element {_describe(el)}: empty shape", el, "DEGENERATE")
+        raise ctx.error("empty shape", el, "DEGENERATE")
     loops.sort(key=lambda q: -abs(signed_area(q)))
     outer, holes = loops[0], loops[1:]
     nonzero = _declarations(el).get("fill-rule", "nonzero") != "evenodd"
     for h in holes:
         if not point_in_polygon(h[0], outer):
-            raise ctx.error(f"{where}, element {_describe(el)}: the path has separate closed pieces; a part is "
+            raise ctx.error(f"the path has separate closed pieces; a part is "
                             "one outline with optional holes (Path > Break Apart)", el, "MULTIPLE_OUTLINES")
         if nonzero and np.sign(signed_area(h)) == np.sign(signed_area(outer)):
-            raise ctx.error(f"{where}, element {_describe(el)}: an inner subpath runs the same way as the outline, "
+            raise ctx.error(f"an inner subpath runs the same way as the outline, "
                             "so under fill-rule nonzero it is not a hole (reverse it or use evenodd)",
                             el, "BAD_HOLE")
         if any(point_in_polygon(h[0], other) for other in holes if other is not h):
-            raise ctx.error(f"{where}, element {_describe(el)}: a hole inside a hole is not supported", el, "BAD_HOLE")
+            raise ctx.error("a hole inside a hole is not supported", el, "BAD_HOLE")
     hit = first_crossing([outer, *holes])
     if hit is not None:
         x, y = hit[2]
-        raise ctx.error(f"{where}, element {_describe(el)}: self-intersecting outline near ({x:.3f}, {y:.3f})",
+        raise ctx.error(f"self-intersecting outline near ({x:.3f}, {y:.3f})",
                         el, "SELF_INTERSECTION")
     return outer, holes
 
@@ -397,7 +418,7 @@ class _Layer:
             marker = label[len("marker:"):]
         if marker is not None:
             if tag not in ("circle", "ellipse"):
-                raise self.ctx.error(f"{self.where}, element {_describe(el)}: a marker must be a circle", el,
+                raise self.ctx.error("a marker must be a circle", el,
                                      "BAD_MARKER")
             centre = matrix @ [_length(self.ctx, el.get("cx"), el, "cx"), _length(self.ctx, el.get("cy"), el, "cy"), 1]
             r = _length(self.ctx, el.get("r") or el.get("rx"), el, "r")
@@ -414,32 +435,31 @@ class _Layer:
         seen = {}
         for label, centre, radius, hint, el in self.markers:
             if label in seen:
-                raise self.ctx.error(f"{self.where}: marker {label!r} appears twice ({_describe(seen[label])} and "
-                                     f"{_describe(el)})", el, "BAD_MARKER")
+                raise self.ctx.error(f"marker {label!r} appears twice ({_describe(seen[label])} and {_describe(el)})", el, "BAD_MARKER")
             seen[label] = el
             part = self._marker_part(centre, hint, el)
             outline, index, dist = snap_to_outline(part.outline, centre, self.ctx.tol * 1e-3)
             if dist > radius + self.ctx.tol:
-                raise self.ctx.error(f"{self.where}: marker {label!r} ({_describe(el)}) does not touch an outline "
+                raise self.ctx.error(f"marker {label!r} does not touch an outline "
                                      f"(nearest is {dist:.3f} away)", el, "BAD_MARKER")
             if len(outline) > len(part.outline):
                 for m in part.markers:
                     if m.index >= index:
                         m.index += 1
             elif any(m.index == index for m in part.markers):
-                raise self.ctx.error(f"{self.where}: marker {label!r} snaps to the same point as another",
+                raise self.ctx.error(f"marker {label!r} snaps to the same point as another",
                                      el, "BAD_MARKER")
             part.outline = outline
             part.markers.append(Marker(label=label, index=index, source=el.get("id")))
 
     def _marker_part(self, centre, hint, el):
         if not self.parts:
-            raise self.ctx.error(f"{self.where}: marker {_describe(el)} but no shape to put it on", el, "BAD_MARKER")
+            raise self.ctx.error("a marker but no shape to put it on", el, "BAD_MARKER")
         if hint is not None:
             for part in self.parts:
                 if hint in (part.part_key, part.label, part.source):
                     return part
-            raise self.ctx.error(f"{self.where}: marker {_describe(el)} names part {hint!r}, which is not in "
+            raise self.ctx.error(f"the marker names part {hint!r}, which is not in "
                                  "this layer", el, "BAD_MARKER")
         return min(self.parts, key=lambda p: snap_to_outline(p.outline, centre, 0.0)[2])
 
@@ -450,7 +470,8 @@ def _position(ctx, el, where):
         return None
     values = _numbers(text.replace(";", " ")) if re.fullmatch(r"[\s,;0-9eE.+-]+", text) else []
     if len(values) != 2 or not all(math.isfinite(v) for v in values):
-        raise ctx.error(f"{where}: nwaymorph:position={text!r} is not 'u,v'", el, "BAD_ATTRIBUTE")
+        raise ctx.error(f"{where}: nwaymorph:position={text!r} is not 'u,v'", None, "BAD_ATTRIBUTE",
+                        line=el.sourceline)
     return (values[0], values[1])
 
 
@@ -495,6 +516,7 @@ def _canvas(ctx, root):
 
 def _pose(ctx, el, matrix, name, layer_id, stem):
     where = f"layer {name!r}" if layer_id is not None else f"document {stem!r}"
+    ctx.where = where
     layer = _Layer(ctx, where)
     if el is ctx.root:
         for child in el:
@@ -502,7 +524,7 @@ def _pose(ctx, el, matrix, name, layer_id, stem):
     else:
         layer.walk(el, matrix, {}, 1.0)
     if not layer.parts:
-        raise ctx.error(f"{where} has no closed shapes", el, "EMPTY_LAYER")
+        raise ctx.error(f"{where} has no closed shapes", None, "EMPTY_LAYER", line=el.sourceline)
     layer.snap_markers()
     explicit = el.get(f"{_NWM}pose")
     return DrawnPose(id=explicit or name, name=name, position=_position(ctx, el, where),
