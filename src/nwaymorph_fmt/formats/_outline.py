@@ -140,7 +140,7 @@ def _segments(loops):
         loop_of.append(np.full(len(p), k))
         index_in.append(np.arange(len(p)))
     return (np.concatenate(starts), np.concatenate(ends), np.concatenate(loop_of),
-            np.concatenate(index_in), [len(np.asarray(l).reshape(-1, 2)) for l in loops])
+            np.concatenate(index_in), [len(np.asarray(q).reshape(-1, 2)) for q in loops])
 
 
 def _orient(a, b, c):

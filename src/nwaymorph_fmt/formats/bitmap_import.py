@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import base64
 import io
-import os
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
@@ -29,7 +28,7 @@ from PIL import UnidentifiedImageError
 from ..errors import DrawingImportError, LimitError
 from ..model import Canvas, Image, PoseSource, Style
 from ._outline import first_crossing, signed_area
-from .drawing import Drawing, DrawnPart, DrawnPose, DrawnTexture, merge_drawings
+from .drawing import Drawing, DrawnPart, DrawnPose, DrawnTexture, merge_drawings, read_source
 
 __all__ = ["BitmapImportOptions", "BitmapImporter", "read_bitmap", "alpha_outlines"]
 
@@ -128,23 +127,6 @@ def alpha_outlines(alpha, tolerance: float = 0.5, min_hole_area: float = 4.0):
     return np.ascontiguousarray(outer), [np.ascontiguousarray(h) for h in holes], count - 1
 
 
-def _open(source, options):
-    if isinstance(source, (bytes, bytearray)):
-        data, name = bytes(source), "<bytes>"
-    elif hasattr(source, "read"):
-        data, name = source.read(options.max_bytes + 1), str(getattr(source, "name", "<stream>"))
-    else:
-        name = os.fspath(source)
-        try:
-            with open(name, "rb") as fh:
-                data = fh.read(options.max_bytes + 1)
-        except OSError as exc:
-            raise DrawingImportError(f"cannot read: {exc.strerror or exc}", source=name, code="READ_ERROR") from None
-    if len(data) > options.max_bytes:
-        raise LimitError(f"file is larger than the limit of {options.max_bytes} bytes", source=name)
-    return data, str(name)
-
-
 def _decode(data, name, options):
     with warnings.catch_warnings():
         warnings.simplefilter("error", PILImage.DecompressionBombWarning)
@@ -199,7 +181,7 @@ def read_bitmap(source, options: BitmapImportOptions | None = None, *, finish: b
         alpha channel and so nothing to outline).
     """
     options = options or BitmapImportOptions()
-    data, name = _open(source, options)
+    data, name = read_source(source, options.max_bytes)
     img = _decode(data, name, options)
     has_alpha = img.mode in ("RGBA", "LA", "PA", "RGBa", "La") or "transparency" in img.info
     if not has_alpha:

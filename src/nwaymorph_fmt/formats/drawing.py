@@ -21,12 +21,13 @@ pose, and every pose has the same set. :attr:`Drawing.part_matching` records the
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from ..errors import DrawingImportError
+from ..errors import DrawingImportError, LimitError
 from ..model import Canvas, Image, PoseSource, Style, Texture
 
 __all__ = [
@@ -44,6 +45,7 @@ __all__ = [
     "import_drawings",
     "build_inputs",
     "apply_drawing",
+    "read_source",
 ]
 
 PART_MATCHING = ("attribute", "label", "id", "order")
@@ -498,3 +500,29 @@ def apply_drawing(rig, drawing: Drawing):
                 shape.texture = Texture(image=dp.texture.image.id, uv=dp.texture.uv(shape.vertices))
     rig.assets = list(assets.values())
     return rig
+
+
+def read_source(source, max_bytes: int) -> tuple[bytes, str]:
+    """The bytes of ``source`` (a path, bytes or a binary file) and a name for messages.
+
+    Raises
+    ------
+    DrawingImportError
+        If the file cannot be read.
+    LimitError
+        If it is larger than ``max_bytes``.
+    """
+    if isinstance(source, (bytes, bytearray)):
+        data, name = bytes(source), "<bytes>"
+    elif hasattr(source, "read"):
+        data, name = source.read(max_bytes + 1), str(getattr(source, "name", "<stream>"))
+    else:
+        name = os.fspath(source)
+        try:
+            with open(name, "rb") as fh:
+                data = fh.read(max_bytes + 1)
+        except OSError as exc:
+            raise DrawingImportError(f"cannot read: {exc.strerror or exc}", source=name, code="READ_ERROR") from None
+    if len(data) > max_bytes:
+        raise LimitError(f"file is larger than the limit of {max_bytes} bytes", source=str(name))
+    return data, str(name)

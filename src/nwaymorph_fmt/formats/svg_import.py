@@ -23,7 +23,6 @@ document (``<use>`` and ``<image>`` are skipped with a note).
 from __future__ import annotations
 
 import math
-import os
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -32,12 +31,12 @@ import numpy as np
 import svgelements as se
 from lxml import etree
 
-from ..errors import DrawingImportError, LimitError, ParseError, UnsafeInputError
+from ..errors import DrawingImportError, ParseError, UnsafeInputError
 from ..model import Canvas, PoseSource, Style
 from ._outline import (
     arc_pieces, bezier_pieces, clean_loop, first_crossing, point_in_polygon, signed_area, snap_to_outline,
 )
-from .drawing import Drawing, DrawnPart, DrawnPose, Marker, merge_drawings
+from .drawing import Drawing, DrawnPart, DrawnPose, Marker, merge_drawings, read_source
 
 __all__ = ["NWAYMORPH_NS", "SvgImportOptions", "SvgImporter", "read_svg"]
 
@@ -148,23 +147,6 @@ def _parse(data: bytes, source):
         raise DrawingImportError(f"the root element is <{etree.QName(root).localname}>, not <svg>",
                                  source=source, line=root.sourceline, code="NOT_SVG")
     return root
-
-
-def _read_bytes(source, max_bytes):
-    if isinstance(source, (bytes, bytearray)):
-        data, name = bytes(source), "<bytes>"
-    elif hasattr(source, "read"):
-        data, name = source.read(max_bytes + 1), getattr(source, "name", "<stream>")
-    else:
-        name = os.fspath(source)
-        try:
-            with open(name, "rb") as fh:
-                data = fh.read(max_bytes + 1)
-        except OSError as exc:
-            raise DrawingImportError(f"cannot read: {exc.strerror or exc}", source=name, code="READ_ERROR") from None
-    if len(data) > max_bytes:
-        raise LimitError(f"file is larger than the limit of {max_bytes} bytes", source=str(name))
-    return data, str(name)
 
 
 # --------------------------------------------------------------------------- style
@@ -364,10 +346,10 @@ def _loops(ctx, el, matrix, where):
     nonzero = _declarations(el).get("fill-rule", "nonzero") != "evenodd"
     for h in holes:
         if not point_in_polygon(h[0], outer):
-            raise ctx.error(f"the path has separate closed pieces; a part is "
+            raise ctx.error("the path has separate closed pieces; a part is "
                             "one outline with optional holes (Path > Break Apart)", el, "MULTIPLE_OUTLINES")
         if nonzero and np.sign(signed_area(h)) == np.sign(signed_area(outer)):
-            raise ctx.error(f"an inner subpath runs the same way as the outline, "
+            raise ctx.error("an inner subpath runs the same way as the outline, "
                             "so under fill-rule nonzero it is not a hole (reverse it or use evenodd)",
                             el, "BAD_HOLE")
         if any(point_in_polygon(h[0], other) for other in holes if other is not h):
@@ -435,7 +417,8 @@ class _Layer:
         seen = {}
         for label, centre, radius, hint, el in self.markers:
             if label in seen:
-                raise self.ctx.error(f"marker {label!r} appears twice ({_describe(seen[label])} and {_describe(el)})", el, "BAD_MARKER")
+                raise self.ctx.error(f"marker {label!r} appears twice ({_describe(seen[label])} and "
+                                     f"{_describe(el)})", el, "BAD_MARKER")
             seen[label] = el
             part = self._marker_part(centre, hint, el)
             outline, index, dist = snap_to_outline(part.outline, centre, self.ctx.tol * 1e-3)
@@ -563,7 +546,7 @@ def read_svg(source, options: SvgImportOptions | None = None, *, finish: bool = 
     options = options or SvgImportOptions()
     if not options.tolerance > 0:
         raise DrawingImportError(f"tolerance must be > 0, not {options.tolerance}", code="BAD_OPTION")
-    data, name = _read_bytes(source, options.max_bytes)
+    data, name = read_source(source, options.max_bytes)
     root = _parse(data, name)
     ctx = _Context(name, root, options)
     stem = Path(name).stem
