@@ -31,7 +31,8 @@ import numpy as np
 import svgelements as se
 from lxml import etree
 
-from ..errors import DrawingImportError, ParseError, UnsafeInputError
+from ..errors import DrawingImportError, UnsafeInputError
+from ..io.xml_safety import parse_xml
 from ..model import Canvas, PoseSource, Style
 from ._outline import (
     arc_pieces, bezier_pieces, clean_loop, first_crossing, point_in_polygon, signed_area, snap_to_outline,
@@ -109,7 +110,6 @@ def _describe(el):
 # --------------------------------------------------------------------------- parsing
 
 
-_ENTITY = re.compile(rb"<!ENTITY", re.IGNORECASE)
 # the SVG DTDs named in standard DOCTYPEs; never loaded (load_dtd=False, no_network=True)
 _W3C_DTDS = {
     "http://www.w3.org/Graphics/SVG/1.1/DTD/svg11.dtd",
@@ -119,30 +119,21 @@ _W3C_DTDS = {
 }
 
 
+_ENTITY = re.compile(rb"<!ENTITY", re.IGNORECASE)
+
+
 def _parse(data: bytes, source):
-    """Parse ``data`` with a hardened lxml parser; refuse entity declarations."""
+    """Parse ``data`` with the project's hardened parser; refuse entities and external DTDs."""
     m = _ENTITY.search(data)
-    if m:
+    if m:  # before libxml2 sees them, so the refusal is always the same error
         line = data.count(b"\n", 0, m.start()) + 1
-        raise UnsafeInputError("the document declares XML entities; they are refused (XXE, billion laughs)",
-                               source=source, line=line)
-    parser = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False, huge_tree=False,
-                             dtd_validation=False, remove_pis=True)
-    try:
-        root = etree.fromstring(data, parser)
-    except etree.XMLSyntaxError as exc:
-        line, col = exc.position if exc.position else (None, None)
-        raise ParseError(f"not well-formed XML: {exc.msg}", source=source, line=line, column=col) from None
-    docinfo = root.getroottree().docinfo
-    dtd = docinfo.internalDTD
-    if dtd is not None and any(True for _ in dtd.iterentities()):
-        raise UnsafeInputError("the document declares XML entities; they are refused", source=source)
+        raise UnsafeInputError("the document declares XML entities, which are never expanded (XXE, billion "
+                               "laughs); remove the DOCTYPE", source=source, line=line, code="XML_ENTITY")
+    tree = parse_xml(data, source)
+    root, docinfo = tree.getroot(), tree.docinfo
     if docinfo.system_url and docinfo.system_url not in _W3C_DTDS:
         raise UnsafeInputError(f"the document refers to an external DTD ({docinfo.system_url}); it is refused",
                                source=source, line=1)
-    for ref in root.iter(etree.Entity):
-        raise UnsafeInputError(f"entity reference {ref.text} is refused (entities are never expanded)",
-                               source=source, line=ref.sourceline)
     if _local(root) != "svg":
         raise DrawingImportError(f"the root element is <{etree.QName(root).localname}>, not <svg>",
                                  source=source, line=root.sourceline, code="NOT_SVG")
