@@ -45,6 +45,7 @@ __all__ = [
     "import_drawings",
     "build_inputs",
     "apply_drawing",
+    "drawing_to_rig",
     "read_source",
 ]
 
@@ -500,6 +501,45 @@ def apply_drawing(rig, drawing: Drawing):
                 shape.texture = Texture(image=dp.texture.image.id, uv=dp.texture.uv(shape.vertices))
     rig.assets = list(assets.values())
     return rig
+
+
+def drawing_to_rig(drawing: Drawing, reference: str | None = None, **options):
+    """Build a rig from ``drawing`` with :func:`nwaymorph_fmt.build_rig`, then :func:`apply_drawing`.
+
+    A drawing with one part passes plain arrays (``outlines[pose] = (n, 2)``, ``markers[pose] =
+    [indices]``); with several parts, per-part lists. Holes are passed as ``holes=`` only when
+    some part has them.
+
+    Parameters
+    ----------
+    drawing : Drawing
+    reference : str, optional
+        Pose id or name; default the first pose.
+    **options
+        Passed on to ``build_rig`` (``tolerance``, ``max_area``, ...).
+
+    Raises
+    ------
+    DrawingImportError
+        Unknown reference pose, inconsistent positions.
+    MappingError
+        From the mapping itself.
+    """
+    from ..mapping import build_rig
+
+    inputs = build_inputs(drawing, reference)
+    single = len(inputs["part_ids"]) == 1
+    pick = (lambda per_part: per_part[0]) if single else (lambda per_part: per_part)  # noqa: E731
+    outlines = {p: pick(v) for p, v in inputs["outlines"].items()}
+    markers = {p: pick(v) for p, v in inputs["markers"].items()}
+    if not any(markers.values()):
+        markers = None
+    kwargs = dict(options, reference=inputs["reference"], part_ids=inputs["part_ids"],
+                  styles={p: pick(v) for p, v in inputs["styles"].items()})
+    if any(h for per_part in inputs["holes"].values() for h in per_part):
+        kwargs["holes"] = {p: pick(v) for p, v in inputs["holes"].items()}
+    rig = build_rig(outlines, inputs["positions"], markers, **kwargs)
+    return apply_drawing(rig, drawing)
 
 
 def read_source(source, max_bytes: int) -> tuple[bytes, str]:

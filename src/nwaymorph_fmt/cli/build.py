@@ -1,0 +1,130 @@
+"""Build a rig from drawings: one Inkscape SVG with layers, several SVGs, or images with alpha.
+
+Each visible layer (or file) is a pose; corresponding closed shapes become parts with one
+shared triangle mesh. Notes (hidden layers skipped, elements ignored) go to standard error,
+the summary (poses, parts, vertices, triangles, Steiner points, smallest angle, time) to
+standard output. Nothing is written unless the whole build succeeds.
+
+Examples:
+  nwaymorph build character.svg -o character.json
+  nwaymorph build stand.svg kneel.svg jump.svg -o jump.json --reference stand
+  nwaymorph build character.svg -o character-rig.svg --embed
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import DrawingImportError
+from ..formats.drawing import drawing_to_rig, import_drawings
+
+__all__ = ["add_args", "run", "rig_summary"]
+
+# curves are flattened (and bitmap contours pre-simplified) to this fraction of --tolerance, so
+# the compatible simplification downstream has the real shape to work from
+IMPORT_TOLERANCE_FRACTION = 0.25
+
+
+def add_args(parser):
+    parser.add_argument("inputs", nargs="+", metavar="INPUT", help="drawings: .svg files or images (.png, ...)")
+    parser.add_argument("-o", "--output", required=True, metavar="RIG",
+                        help="rig file to write (.json, or .svg: a drawing with the rig embedded)")
+    parser.add_argument("--reference", metavar="POSE", help="reference pose id or name (default: the first)")
+    parser.add_argument("--tolerance", type=float, default=1.0, metavar="PX",
+                        help="largest outline error allowed by flattening and simplification (default: 1.0)")
+    parser.add_argument("--max-area", type=float, default=None, metavar="PX2",
+                        help="refine the mesh to triangles of at most this area (default: no refinement)")
+    parser.add_argument("--embed", action="store_true",
+                        help="write the rig into a copy of the (first) input SVG; RIG must end in .svg")
+
+
+def _min_angle_degrees(vertices, triangles):
+    if len(triangles) == 0:
+        return float("nan")
+    p = vertices[triangles]  # (T, 3, 2)
+    e = np.roll(p, -1, axis=1) - p  # edge k from corner k to k + 1
+    length = np.linalg.norm(e, axis=2)
+    # angle at corner k between edges k and k - 1 (reversed)
+    a, b = e, -np.roll(e, 1, axis=1)
+    cos = np.einsum("tki,tki->tk", a, b) / np.maximum(length * np.roll(length, 1, axis=1), 1e-300)
+    return float(np.degrees(np.arccos(np.clip(cos, -1.0, 1.0))).min())
+
+
+def rig_summary(rig) -> dict:
+    """Counts and mesh quality of ``rig``.
+
+    Returns
+    -------
+    dict
+        ``poses``, ``parts``, ``vertices``, ``triangles``, ``steiner`` (summed over parts) and
+        ``min_angle`` (degrees, smallest triangle angle over every part and pose).
+    """
+    angles = [_min_angle_degrees(s.vertices, part.triangles) for part in rig.parts for s in part.shapes.values()]
+    return {
+        "poses": len(rig.poses),
+        "parts": len(rig.parts),
+        "vertices": sum(part.vertex_count for part in rig.parts),
+        "triangles": sum(len(part.triangles) for part in rig.parts),
+        "steiner": sum(len(part.steiner) for part in rig.parts),
+        "min_angle": min(angles) if angles else float("nan"),
+    }
+
+
+def _check_args(args):
+    out = Path(args.output)
+    if not args.tolerance > 0:
+        raise DrawingImportError(f"--tolerance must be > 0, not {args.tolerance}", code="BAD_OPTION")
+    if args.max_area is not None and not args.max_area > 0:
+        raise DrawingImportError(f"--max-area must be > 0, not {args.max_area}", code="BAD_OPTION")
+    svgs = [Path(p) for p in args.inputs if Path(p).suffix.lower() == ".svg"]
+    if args.embed:
+        if out.suffix.lower() != ".svg":
+            raise DrawingImportError("--embed writes an SVG: give -o a name ending in .svg", code="BAD_OPTION")
+        if not svgs:
+            raise DrawingImportError("--embed needs an SVG input to copy", code="BAD_OPTION")
+    return out, (svgs[0] if args.embed else None)
+
+
+def _write(rig, out, embed_source):
+    from .. import save
+    from ..io import dumps_rig
+    from ..io.atomic import write_bytes_atomic
+    from ..io.read import read_source
+    from ..io.svg_embed import embed_rig
+
+    if embed_source is None or (out.exists() and out.resolve() == embed_source.resolve()):
+        save(rig, out)
+        return
+    data, name = read_source(embed_source)
+    write_bytes_atomic(out, embed_rig(data, dumps_rig(rig), name, rig.asset.version))
+
+
+def run(args) -> int:
+    from ..validate import validate
+
+    start = time.perf_counter()
+    out, embed_source = _check_args(args)
+    drawing = import_drawings(args.inputs, tolerance=args.tolerance * IMPORT_TOLERANCE_FRACTION)
+    for note in drawing.notes:
+        print(f"nwaymorph build: note: {note}", file=sys.stderr)
+    options = {"tolerance": args.tolerance}
+    if args.max_area is not None:
+        options["max_area"] = args.max_area
+    rig = drawing_to_rig(drawing, args.reference, **options)
+    report = validate(rig)
+    if not report.ok:
+        for issue in report.errors:
+            print(f"nwaymorph build: {issue.pointer}: {issue.code} {issue.message}", file=sys.stderr)
+        print("nwaymorph build: the built rig does not validate; nothing written", file=sys.stderr)
+        return 1
+    _write(rig, out, embed_source)
+    s = rig_summary(rig)
+    elapsed = time.perf_counter() - start
+    print(f"{out}: {s['poses']} poses, {s['parts']} parts, {s['vertices']} vertices, {s['triangles']} triangles, "
+          f"{s['steiner']} Steiner points, smallest angle {s['min_angle']:.1f} deg, "
+          f"parts matched by {drawing.part_matching}, {elapsed:.2f} s")
+    return 0
