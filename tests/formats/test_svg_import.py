@@ -1,5 +1,6 @@
 """SVG importer: geometry against an independent parse (svgelements), styles, markers, errors."""
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -82,6 +83,24 @@ def test_outlines_match_an_independent_svgelements_parse(tolerance):
                 # and every true curve point is within the tolerance of one of our loops
                 d = np.min([point_segment_distance(curve, loop) for loop in ours], axis=0)
                 assert d.max() <= tolerance * 1.0001 + 1e-9, (part.source, d.max())
+
+
+def test_optimised_svg_without_inkscape_attributes_keeps_poses_and_parts(character, tmp_path):
+    # what "Optimized SVG" (scour) does by default: Inkscape/sodipodi attributes and elements go,
+    # ours stay
+    text = CHARACTER.read_text().replace('inkscape:label="marker:bottom"', 'nwaymorph:marker="bottom"')
+    text = re.sub(r'\s(inkscape|sodipodi):[\w-]+="[^"]*"', "", text)
+    text = re.sub(r"<sodipodi:namedview[^>]*/>", "", text)
+    stripped = tmp_path / "optimised.svg"
+    stripped.write_text(text)
+    assert "inkscape:groupmode" not in text and "nwaymorph:pose" in text
+    drawing = read_svg(stripped)
+    assert drawing.pose_ids == ["rest", "wave"] == character.pose_ids
+    for a, b in zip(drawing.poses, character.poses):
+        assert [p.id for p in a.parts] == [p.id for p in b.parts]
+        assert all(np.array_equal(p.outline, q.outline) for p, q in zip(a.parts, b.parts))
+        assert [m.label for m in a.parts[0].markers] == [m.label for m in b.parts[0].markers]
+    assert [p.name for p in drawing.poses] == ["layer1", "layer2"]  # labels are gone: names fall back to ids
 
 
 def test_flattening_is_adaptive():

@@ -4,8 +4,9 @@ Reads SVG 1.1 / SVG 2 documents (https://www.w3.org/TR/SVG2/) as written by Inks
 (https://inkscape.org/, layers are ``<g inkscape:groupmode="layer">``) into a
 :class:`~nwaymorph_fmt.formats.drawing.Drawing`; see ``docs/import.md`` for the rules.
 
-- Every visible top-level layer is a pose; a document without layers is one pose. Hidden layers
-  are skipped with a note.
+- Every visible top-level layer (or group with ``nwaymorph:pose``, which survives optimisers
+  that strip Inkscape's attributes) is a pose; a document without layers is one pose. Hidden
+  layers are skipped with a note.
 - Every closed ``path``, ``rect``, ``circle``, ``ellipse``, ``polygon`` (and closed ``polyline``)
   in a layer is a part; group and element transforms are composed; curves and arcs are
   flattened so that no curve point is farther than ``tolerance`` from the polyline.
@@ -449,6 +450,12 @@ def _position(ctx, el, where):
     return (values[0], values[1])
 
 
+def _is_layer(el):
+    """An Inkscape layer, or a group marked as a pose (survives "Optimized SVG", which drops
+    ``inkscape:groupmode``)."""
+    return _local(el) == "g" and (el.get(_GROUPMODE) == "layer" or el.get(f"{_NWM}pose") is not None)
+
+
 def _top_layers(root):
     """Top-level layers with their ancestors' transform, and whether an ancestor hides them."""
     out = []
@@ -459,7 +466,7 @@ def _top_layers(root):
             if tag not in ("g", "a", "switch"):
                 continue
             decl = _declarations(child)
-            if child.get(_GROUPMODE) == "layer":
+            if _is_layer(child):
                 out.append((child, matrix, hidden or _hidden(decl)))
             else:
                 visit(child, matrix, hidden or _hidden(decl))
@@ -472,9 +479,9 @@ def _holds_shapes_outside_layers(el):
     tag = _local(el)
     if tag in _SHAPES:
         return True
-    if tag not in _CONTAINERS or el.get(_GROUPMODE) == "layer":
+    if tag not in _CONTAINERS or _is_layer(el):
         return False
-    return not any(g.get(_GROUPMODE) == "layer" for g in el.iter(f"{{{SVG_NS}}}g"))
+    return not any(_is_layer(g) for g in el.iter(f"{{{SVG_NS}}}g"))
 
 
 def _canvas(ctx, root):
