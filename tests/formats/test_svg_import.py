@@ -148,6 +148,14 @@ def test_marker_between_vertices_inserts_a_point():
     assert part.outline[part.markers[0].index].tolist() == [13, 0]
 
 
+def test_marker_saved_as_an_arc_path_counts_like_a_circle():
+    # Inkscape may write a circle as <path sodipodi:type="arc" d="...">
+    doc = layers('<rect id="r" x="0" y="0" width="40" height="20"/>'
+                 '<path nwaymorph:marker="m" d="M 42 10 A 2 2 0 0 1 38 10 A 2 2 0 0 1 42 10 Z"/>')
+    part = read_svg(doc).poses[0].parts[0]
+    assert part.outline[part.markers[0].index].tolist() == [40, 10]
+
+
 def test_parts_matched_by_label_whatever_their_order():
     drawing = read_svg(DATA / "labels.svg")
     assert drawing.part_matching == "label"

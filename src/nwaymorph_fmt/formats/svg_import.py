@@ -391,13 +391,16 @@ class _Layer:
         if marker is None and label and label.startswith("marker:"):
             marker = label[len("marker:"):]
         if marker is not None:
-            if tag not in ("circle", "ellipse"):
-                raise self.ctx.error("a marker must be a circle", el,
-                                     "BAD_MARKER")
-            centre = matrix @ [_length(self.ctx, el.get("cx"), el, "cx"), _length(self.ctx, el.get("cy"), el, "cy"), 1]
-            r = _length(self.ctx, el.get("r") or el.get("rx"), el, "r")
-            self.markers.append((marker.strip(), centre[:2], r * math.sqrt(abs(np.linalg.det(matrix[:2, :2]))),
-                                 el.get(f"{_NWM}part"), el))
+            if tag in ("circle", "ellipse"):
+                cx, cy = (_length(self.ctx, el.get(k), el, k) for k in ("cx", "cy"))
+                centre = (matrix @ [cx, cy, 1.0])[:2]
+                r = _length(self.ctx, el.get("r") or el.get("rx"), el, "r")
+                radius = r * math.sqrt(abs(np.linalg.det(matrix[:2, :2])))
+            else:  # a circle Inkscape saved as a path (sodipodi:type="arc"), or any small shape
+                outline, _ = _loops(self.ctx, el, matrix, self.where)
+                lo, hi = outline.min(axis=0), outline.max(axis=0)
+                centre, radius = (lo + hi) / 2.0, float(np.max(hi - lo)) / 2.0
+            self.markers.append((marker.strip(), centre, radius, el.get(f"{_NWM}part"), el))
             return
         outer, holes = _loops(self.ctx, el, matrix, self.where)
         scale = math.sqrt(abs(np.linalg.det(matrix[:2, :2])))
