@@ -1,0 +1,285 @@
+"""Planar geometry kernels shared by the mapping stages (pure numpy, no model objects).
+
+Conventions: points are ``(..., 2)`` float64 arrays in the rig's y-down coordinates; a polygon
+is an ``(M, 2)`` ring without the closing repetition; "positive" orientation means a positive
+shoelace area, the orientation in which every triangle ``(a, b, c)`` of a rig has
+``(b - a) x (c - a) > 0``. Tolerances are relative to the polygon's size, so the kernels work
+the same for a 1-unit and a 1000-unit drawing.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = [
+    "cross2",
+    "signed_area",
+    "triangle_signed_areas",
+    "triangle_min_angles",
+    "points_in_polygon",
+    "point_segment_distance",
+    "segments_cross_edges",
+    "segments_inside_polygon",
+    "polygon_is_simple",
+    "scale_eps",
+]
+
+# Chunk size (query segments x polygon edges) for the vectorised tests: bounds memory to a few
+# tens of MB while keeping numpy calls large enough to be efficient.
+_CHUNK_ELEMENTS = 1_500_000
+
+
+def cross2(u, v):
+    """z component of the cross product of 2D vectors.
+
+    Parameters
+    ----------
+    u, v : (..., 2) array_like
+
+    Returns
+    -------
+    (...) ndarray
+    """
+    u = np.asarray(u, dtype=np.float64)
+    v = np.asarray(v, dtype=np.float64)
+    return u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]
+
+
+def signed_area(polygon) -> float:
+    """Shoelace area of a polygon ring (positive for the rig's positive orientation).
+
+    Parameters
+    ----------
+    polygon : (M, 2) array_like
+
+    Returns
+    -------
+    float
+    """
+    p = np.asarray(polygon, dtype=np.float64)
+    return 0.5 * float(np.sum(cross2(p, np.roll(p, -1, axis=0))))
+
+
+def scale_eps(points, rel=1e-9) -> float:
+    """A length tolerance relative to the bounding box diagonal of ``points``."""
+    p = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    diag = float(np.hypot(*(p.max(axis=0) - p.min(axis=0)))) if len(p) else 1.0
+    return rel * max(diag, 1e-300)
+
+
+def triangle_signed_areas(vertices, triangles):
+    """Twice the signed areas ``(b - a) x (c - a)`` of triangles.
+
+    Parameters
+    ----------
+    vertices : (V, 2) or (N, V, 2) array_like
+        One pose, or N poses stacked.
+    triangles : (T, 3) int array_like
+
+    Returns
+    -------
+    (T,) or (N, T) ndarray
+    """
+    v = np.asarray(vertices, dtype=np.float64)
+    t = np.asarray(triangles, dtype=np.int64).reshape(-1, 3)
+    a, b, c = v[..., t[:, 0], :], v[..., t[:, 1], :], v[..., t[:, 2], :]
+    return cross2(b - a, c - a)
+
+
+def triangle_min_angles(vertices, triangles):
+    """Smallest interior angle (radians) of each triangle.
+
+    Parameters
+    ----------
+    vertices : (V, 2) or (N, V, 2) array_like
+    triangles : (T, 3) int array_like
+
+    Returns
+    -------
+    (T,) or (N, T) ndarray
+        In [0, pi/3]; 0 for degenerate triangles.
+    """
+    v = np.asarray(vertices, dtype=np.float64)
+    t = np.asarray(triangles, dtype=np.int64).reshape(-1, 3)
+    corners = [v[..., t[:, k], :] for k in range(3)]
+    angles = []
+    for k in range(3):
+        p, q, r = corners[k], corners[(k + 1) % 3], corners[(k + 2) % 3]
+        u, w = q - p, r - p
+        angles.append(np.abs(np.arctan2(cross2(u, w), np.sum(u * w, axis=-1))))
+    return np.minimum(np.minimum(angles[0], angles[1]), angles[2])
+
+
+def points_in_polygon(points, polygon):
+    """Even-odd point-in-polygon test.
+
+    Parameters
+    ----------
+    points : (K, 2) array_like
+    polygon : (M, 2) array_like
+
+    Returns
+    -------
+    (K,) bool ndarray
+        True for points strictly inside (points on the boundary may go either way).
+    """
+    x = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    p = np.asarray(polygon, dtype=np.float64).reshape(-1, 2)
+    q = np.roll(p, -1, axis=0)
+    out = np.zeros(len(x), dtype=bool)
+    step = max(1, _CHUNK_ELEMENTS // max(len(p), 1))
+    for s in range(0, len(x), step):
+        px, py = x[s:s + step, 0:1], x[s:s + step, 1:2]
+        y0, y1 = p[None, :, 1], q[None, :, 1]
+        straddle = (y0 > py) != (y1 > py)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            xcross = p[None, :, 0] + (py - y0) * (q[None, :, 0] - p[None, :, 0]) / (y1 - y0)
+        hits = straddle & (px < xcross)
+        out[s:s + step] = (np.count_nonzero(hits, axis=1) % 2) == 1
+    return out
+
+
+def point_segment_distance(points, a, b):
+    """Distance from points to segments (broadcasting).
+
+    Parameters
+    ----------
+    points, a, b : (..., 2) array_like
+        Broadcast against each other.
+
+    Returns
+    -------
+    (...) ndarray
+    """
+    x = np.asarray(points, dtype=np.float64)
+    a = np.asarray(a, dtype=np.float64)
+    b = np.asarray(b, dtype=np.float64)
+    d = b - a
+    dd = np.sum(d * d, axis=-1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = np.where(dd > 0, np.sum((x - a) * d, axis=-1) / dd, 0.0)
+    t = np.clip(t, 0.0, 1.0)
+    proj = a + t[..., None] * d
+    return np.hypot(*np.moveaxis(x - proj, -1, 0))
+
+
+def segments_cross_edges(p, q, e0, e1, eps):
+    """Whether segments ``p -> q`` cross or touch edges ``e0 -> e1`` (all pairs).
+
+    Shared endpoints do not count: two segments meeting only at a common point (exactly equal
+    coordinates) are not reported, which is what adjacent polygon edges and diagonals need.
+
+    Parameters
+    ----------
+    p, q : (K, 2) ndarray
+    e0, e1 : (E, 2) ndarray
+    eps : float
+        Length tolerance for "touching".
+
+    Returns
+    -------
+    (K, E) bool ndarray
+    """
+    p, q, e0, e1 = (np.asarray(a, dtype=np.float64).reshape(-1, 2) for a in (p, q, e0, e1))
+    pq = (q - p)[:, None, :]
+    ee = (e1 - e0)[None, :, :]
+    o1 = cross2(pq, e0[None] - p[:, None])
+    o2 = cross2(pq, e1[None] - p[:, None])
+    o3 = cross2(ee, p[:, None] - e0[None])
+    o4 = cross2(ee, q[:, None] - e0[None])
+    proper = (o1 * o2 < 0) & (o3 * o4 < 0)
+    # touching: an endpoint of one lies on the other's open interior
+    lpq = np.hypot(pq[..., 0], pq[..., 1])
+    lee = np.hypot(ee[..., 0], ee[..., 1])
+    touch = np.zeros_like(proper)
+    for pt, seg_a, seg_b, length, orient in (
+        (e0[None], p[:, None], q[:, None], lpq, o1),
+        (e1[None], p[:, None], q[:, None], lpq, o2),
+        (p[:, None], e0[None], e1[None], lee, o3),
+        (q[:, None], e0[None], e1[None], lee, o4),
+    ):
+        near_line = np.abs(orient) <= eps * np.maximum(length, 1e-300)
+        d = seg_b - seg_a
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = np.sum((pt - seg_a) * d, axis=-1) / np.maximum(np.sum(d * d, axis=-1), 1e-300)
+        tol = eps / np.maximum(length, 1e-300)
+        inside = (t > tol) & (t < 1 - tol)
+        same_as_end = np.all(pt == seg_a, axis=-1) | np.all(pt == seg_b, axis=-1)
+        touch |= near_line & inside & ~same_as_end
+    return proper | touch
+
+
+def segments_inside_polygon(polygon, p, q, eps=None):
+    """Whether each open segment ``p -> q`` lies strictly inside a simple polygon.
+
+    A segment is inside if it neither crosses nor touches the boundary away from its own
+    endpoints, passes through no polygon vertex, and its midpoint is inside. Endpoints may be
+    polygon vertices (diagonals) or interior points (Steiner points).
+
+    Parameters
+    ----------
+    polygon : (M, 2) array_like
+        Simple polygon ring, any orientation.
+    p, q : (K, 2) array_like
+    eps : float, optional
+        Length tolerance (default: 1e-9 times the polygon's diagonal).
+
+    Returns
+    -------
+    (K,) bool ndarray
+    """
+    poly = np.asarray(polygon, dtype=np.float64).reshape(-1, 2)
+    p = np.asarray(p, dtype=np.float64).reshape(-1, 2)
+    q = np.asarray(q, dtype=np.float64).reshape(-1, 2)
+    if eps is None:
+        eps = scale_eps(poly)
+    e0, e1 = poly, np.roll(poly, -1, axis=0)
+    ok = np.ones(len(p), dtype=bool)
+    step = max(1, _CHUNK_ELEMENTS // max(len(poly), 1))
+    for s in range(0, len(p), step):
+        hit = segments_cross_edges(p[s:s + step], q[s:s + step], e0, e1, eps)
+        ok[s:s + step] = ~hit.any(axis=1)
+    degenerate = np.hypot(*(q - p).T) <= eps
+    ok &= ~degenerate
+    idx = np.flatnonzero(ok)
+    if len(idx):
+        ok[idx] = points_in_polygon(0.5 * (p[idx] + q[idx]), poly)
+    return ok
+
+
+def polygon_is_simple(polygon, eps=None) -> bool:
+    """Whether a polygon ring is simple (no two non-adjacent edges meet, no zero-length edge).
+
+    Parameters
+    ----------
+    polygon : (M, 2) array_like
+    eps : float, optional
+
+    Returns
+    -------
+    bool
+    """
+    poly = np.asarray(polygon, dtype=np.float64).reshape(-1, 2)
+    m = len(poly)
+    if m < 3:
+        return False
+    if eps is None:
+        eps = scale_eps(poly)
+    e1 = np.roll(poly, -1, axis=0)
+    if np.any(np.hypot(*(e1 - poly).T) <= eps):
+        return False
+    step = max(1, _CHUNK_ELEMENTS // m)
+    idx = np.arange(m)
+    for s in range(0, m, step):
+        rows = idx[s:s + step]
+        hit = segments_cross_edges(poly[rows], e1[rows], poly, e1, eps)
+        # adjacent edges share an endpoint and are not reported unless they overlap; an edge
+        # with itself overlaps trivially, so mask the diagonal
+        hit[np.arange(len(rows)), rows] = False
+        if hit.any():
+            return False
+    # adjacent edges folding back onto each other (a spike)
+    d0 = e1 - poly
+    d1 = np.roll(d0, -1, axis=0)
+    fold = (np.abs(cross2(d0, d1)) <= eps * np.hypot(*d0.T)) & (np.sum(d0 * d1, axis=1) < 0)
+    return not fold.any()
