@@ -21,6 +21,8 @@ __all__ = [
     "segments_cross_edges",
     "segments_inside_polygon",
     "polygon_is_simple",
+    "segment_pairs_meet",
+    "candidate_edge_pairs",
     "scale_eps",
 ]
 
@@ -247,8 +249,86 @@ def segments_inside_polygon(polygon, p, q, eps=None):
     return ok
 
 
+def segment_pairs_meet(p0, p1, q0, q1, eps):
+    """Whether closed segments ``p0 -> p1`` and ``q0 -> q1`` meet, row-wise.
+
+    Parameters
+    ----------
+    p0, p1, q0, q1 : (K, 2) ndarray
+    eps : float
+        Length tolerance.
+
+    Returns
+    -------
+    (K,) bool ndarray
+
+    Rows sharing an endpoint (equal coordinates) meet only if the segments fold onto each
+    other (collinear and overlapping beyond the shared point).
+    """
+    d, f = p1 - p0, q1 - q0
+    ld, lf = np.hypot(d[:, 0], d[:, 1]), np.hypot(f[:, 0], f[:, 1])
+    o1 = cross2(d, q0 - p0)
+    o2 = cross2(d, q1 - p0)
+    o3 = cross2(f, p0 - q0)
+    o4 = cross2(f, p1 - q0)
+    o1 = np.where(np.abs(o1) <= eps * ld, 0.0, o1)
+    o2 = np.where(np.abs(o2) <= eps * ld, 0.0, o2)
+    o3 = np.where(np.abs(o3) <= eps * lf, 0.0, o3)
+    o4 = np.where(np.abs(o4) <= eps * lf, 0.0, o4)
+    meet = (o1 * o2 <= 0) & (o3 * o4 <= 0)
+    # collinear rows: all four orientations vanish; the boxes decide
+    collinear = (o1 == 0) & (o2 == 0)
+    if collinear.any():
+        t = lambda x: np.sum((x - p0) * d, axis=1) / np.maximum(ld * ld, 1e-300)  # noqa: E731
+        ta, tb = t(q0), t(q1)
+        overlap = (np.maximum(ta, tb) >= -eps / np.maximum(ld, 1e-300)) & \
+                  (np.minimum(ta, tb) <= 1 + eps / np.maximum(ld, 1e-300))
+        meet = np.where(collinear, overlap, meet)
+    # shared endpoints: the other endpoints must not fold back along the shared one
+    shared = np.zeros(len(p0), dtype=bool)
+    fold = np.zeros(len(p0), dtype=bool)
+    for x, xo, y, yo in ((p0, p1, q0, q1), (p0, p1, q1, q0), (p1, p0, q0, q1), (p1, p0, q1, q0)):
+        same = np.all(x == y, axis=1)
+        if same.any():
+            dx, dy = xo - x, yo - y
+            col = np.abs(cross2(dx, dy)) <= eps * np.maximum(np.hypot(dx[:, 0], dx[:, 1]), 1e-300)
+            fold |= same & col & (np.sum(dx * dy, axis=1) > 0)
+            shared |= same
+    return np.where(shared, fold, meet)
+
+
+def candidate_edge_pairs(e0, e1, eps):
+    """Pairs (i < j) of edges whose bounding boxes overlap, by a sort along x.
+
+    Parameters
+    ----------
+    e0, e1 : (E, 2) ndarray
+    eps : float
+
+    Returns
+    -------
+    i, j : (P,) int ndarray
+    """
+    lo, hi = np.minimum(e0, e1) - eps, np.maximum(e0, e1) + eps
+    order = np.argsort(lo[:, 0], kind="stable")
+    lo_s, hi_s = lo[order], hi[order]
+    # for each edge (sorted by xmin), the later edges starting before it ends in x
+    end = np.searchsorted(lo_s[:, 0], hi_s[:, 0], side="right")
+    count = end - np.arange(len(order)) - 1
+    count = np.maximum(count, 0)
+    if count.sum() == 0:
+        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
+    first = np.repeat(np.arange(len(order)), count)
+    offset = np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count)
+    second = first + 1 + offset
+    ok = (lo_s[second, 1] <= hi_s[first, 1]) & (lo_s[first, 1] <= hi_s[second, 1])
+    i, j = order[first[ok]], order[second[ok]]
+    return np.minimum(i, j), np.maximum(i, j)
+
+
 def polygon_is_simple(polygon, eps=None) -> bool:
-    """Whether a polygon ring is simple (no two non-adjacent edges meet, no zero-length edge).
+    """Whether a polygon ring is simple (no two edges meet except adjacent ones at their
+    common vertex, no zero-length edge, no fold-back).
 
     Parameters
     ----------
@@ -258,6 +338,11 @@ def polygon_is_simple(polygon, eps=None) -> bool:
     Returns
     -------
     bool
+
+    Notes
+    -----
+    Candidate pairs come from a sort of the edges' bounding boxes along x, so typical outlines
+    cost O(M log M) plus the overlapping pairs.
     """
     poly = np.asarray(polygon, dtype=np.float64).reshape(-1, 2)
     m = len(poly)
@@ -268,18 +353,7 @@ def polygon_is_simple(polygon, eps=None) -> bool:
     e1 = np.roll(poly, -1, axis=0)
     if np.any(np.hypot(*(e1 - poly).T) <= eps):
         return False
-    step = max(1, _CHUNK_ELEMENTS // m)
-    idx = np.arange(m)
-    for s in range(0, m, step):
-        rows = idx[s:s + step]
-        hit = segments_cross_edges(poly[rows], e1[rows], poly, e1, eps)
-        # adjacent edges share an endpoint and are not reported unless they overlap; an edge
-        # with itself overlaps trivially, so mask the diagonal
-        hit[np.arange(len(rows)), rows] = False
-        if hit.any():
-            return False
-    # adjacent edges folding back onto each other (a spike)
-    d0 = e1 - poly
-    d1 = np.roll(d0, -1, axis=0)
-    fold = (np.abs(cross2(d0, d1)) <= eps * np.hypot(*d0.T)) & (np.sum(d0 * d1, axis=1) < 0)
-    return not fold.any()
+    i, j = candidate_edge_pairs(poly, e1, eps)
+    if len(i) and segment_pairs_meet(poly[i], e1[i], poly[j], e1[j], eps).any():
+        return False
+    return True

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .geometry import cross2, point_segment_distance, segments_cross_edges
+from .geometry import cross2, point_segment_distance, segment_pairs_meet
 
 __all__ = ["SimplifiedOutlines", "simplify_compatible"]
 
@@ -80,6 +80,22 @@ class _State:
         if hi - lo + 1 >= n:
             return self.orig[i]
         return self.orig[i][np.arange(lo, hi + 1) % n]
+
+    def evaluate_bucketed(self, edges):
+        """:meth:`evaluate` on groups of edges of similar coverage, to bound the padding."""
+        edges = np.asarray(edges, dtype=np.int64)
+        span = np.zeros(len(edges))
+        for i in range(self.pos.shape[0]):
+            pu, pw = self.par[i, self.prv[edges]], self.par[i, self.nxt[self.nxt[edges]]]
+            span = np.maximum(span, np.where(pw < pu, pw + self.n[i], pw) - pu)
+        bucket = np.ceil(np.log2(span + 2.0)).astype(np.int64)
+        cost = np.empty(len(edges))
+        surv = np.empty(len(edges), dtype=np.int64)
+        new = np.empty((len(edges), self.pos.shape[0], 2))
+        for bk in np.unique(bucket):
+            sel = np.flatnonzero(bucket == bk)
+            cost[sel], surv[sel], new[sel] = self.evaluate(edges[sel])
+        return cost, surv, new
 
     def evaluate(self, edges):
         """Best collapse of each edge ``(a, next(a))`` for ``a`` in ``edges``, all outlines at once.
@@ -159,6 +175,10 @@ class _State:
         dp = np.where(seg_valid[:, None, :], dp, np.inf).min(axis=-1)
         err = np.maximum(err, dp)
         err[(l1 <= self.eps) | (l2 <= self.eps)] = np.inf
+        # a chain folding back on itself (a zero-area spike) would break simplicity
+        turn = d1[..., 0] * d2[..., 1] - d1[..., 1] * d2[..., 0]
+        back = np.sum(d1 * d2, axis=-1) < 0
+        err[back & (np.abs(turn) <= self.eps * np.maximum(l1, l2))] = np.inf
         return err
 
     def simple_after(self, chosen, new):
@@ -202,7 +222,7 @@ class _State:
             si, ei = np.nonzero(near)
             if not len(si):
                 continue
-            hits = _segment_pairs_meet(s0[si], s1[si], e0[ei], e1[ei], self.eps)
+            hits = segment_pairs_meet(s0[si], s1[si], e0[ei], e1[ei], self.eps)
             ok[owner[si[hits]]] = False
         return ok
 
@@ -217,44 +237,45 @@ class _State:
             self.nxt[a], self.prv[w] = w, a
         else:
             self.nxt[u], self.prv[b] = b, u
+        # edges whose window prv(x), x, next(x), next(next(x)) holds the survivor
+        return [int(self.prv[u]), int(u), int(survivor), int(w)]
 
 
-def _segment_pairs_meet(p0, p1, q0, q1, eps):
-    """Whether closed segments ``p0 -> p1`` and ``q0 -> q1`` meet, row-wise.
+def _apply_round(st, edges, order, survivor, new):
+    """Apply, in ``order``, evaluated collapses with disjoint windows that keep outlines simple.
 
-    Rows sharing an endpoint (equal coordinates) meet only if the segments fold onto each
-    other (collinear and overlapping beyond the shared point).
+    Picks a set of disjoint windows, tests it in one vectorised pass, applies those that pass;
+    if none passes, those are set aside and the next set is picked from the same evaluation
+    (nothing changed). Returns the edge starts whose windows changed (empty: nothing applied).
     """
-    d, f = p1 - p0, q1 - q0
-    ld, lf = np.hypot(d[:, 0], d[:, 1]), np.hypot(f[:, 0], f[:, 1])
-    o1 = cross2(d, q0 - p0)
-    o2 = cross2(d, q1 - p0)
-    o3 = cross2(f, p0 - q0)
-    o4 = cross2(f, p1 - q0)
-    o1 = np.where(np.abs(o1) <= eps * ld, 0.0, o1)
-    o2 = np.where(np.abs(o2) <= eps * ld, 0.0, o2)
-    o3 = np.where(np.abs(o3) <= eps * lf, 0.0, o3)
-    o4 = np.where(np.abs(o4) <= eps * lf, 0.0, o4)
-    meet = (o1 * o2 <= 0) & (o3 * o4 <= 0)
-    # collinear rows: all four orientations vanish; the boxes decide
-    collinear = (o1 == 0) & (o2 == 0)
-    if collinear.any():
-        t = lambda x: np.sum((x - p0) * d, axis=1) / np.maximum(ld * ld, 1e-300)  # noqa: E731
-        ta, tb = t(q0), t(q1)
-        overlap = (np.maximum(ta, tb) >= -eps / np.maximum(ld, 1e-300)) & \
-                  (np.minimum(ta, tb) <= 1 + eps / np.maximum(ld, 1e-300))
-        meet = np.where(collinear, overlap, meet)
-    # shared endpoints: the other endpoints must not fold back along the shared one
-    shared = np.zeros(len(p0), dtype=bool)
-    fold = np.zeros(len(p0), dtype=bool)
-    for x, xo, y, yo in ((p0, p1, q0, q1), (p0, p1, q1, q0), (p1, p0, q0, q1), (p1, p0, q1, q0)):
-        same = np.all(x == y, axis=1)
-        if same.any():
-            dx, dy = xo - x, yo - y
-            col = np.abs(cross2(dx, dy)) <= eps * np.maximum(np.hypot(dx[:, 0], dx[:, 1]), 1e-300)
-            fold |= same & col & (np.sum(dx * dy, axis=1) > 0)
-            shared |= same
-    return np.where(shared, fold, meet)
+    blocked = np.zeros(len(order), dtype=bool)
+    while True:
+        used = np.zeros(len(st.alive), dtype=bool)
+        picked = []
+        budget = st.count - 3
+        for r, k in enumerate(order.tolist()):
+            if blocked[r]:
+                continue
+            a = int(edges[k])
+            b = int(st.nxt[a])
+            window = [int(st.prv[a]), a, b, int(st.nxt[b])]
+            if used[window].any():
+                continue
+            used[window] = True
+            picked.append(r)
+            if len(picked) >= budget:
+                break
+        if not picked:
+            return []
+        rows = np.array(picked, dtype=np.int64)
+        ks = order[rows]
+        ok = st.simple_after(edges[ks], new[ks])
+        if ok.any():
+            changed = []
+            for k in ks[ok].tolist():
+                changed.extend(st.apply(int(edges[k]), int(survivor[k]), new[k]))
+            return changed
+        blocked[rows] = True
 
 
 def _levels(tolerance, count=5):
@@ -321,36 +342,25 @@ def simplify_compatible(originals, positions, params, locked, tolerance, eps=Non
     # smallest error first, allowed collapses with disjoint neighbourhoods, checks them for
     # simplicity in one vectorised pass and applies those that pass; the accepted error grows
     # geometrically up to the tolerance, so small errors go first.
+    m = pos.shape[1]
+    cost = np.full(m, np.inf)
+    survivor = np.arange(m)
+    new = np.zeros((m, pos.shape[0], 2))
+    dirty = np.ones(m, dtype=bool)
     for level in _levels(tolerance):
-        blocked = np.zeros(len(st.alive), dtype=bool)     # failed the simplicity test
         while st.count > 3:
+            # re-evaluate only edges whose window changed since their last evaluation
+            todo = np.flatnonzero(dirty & st.alive)
+            if len(todo):
+                cost[todo], survivor[todo], new[todo] = st.evaluate_bucketed(todo)
+                dirty[todo] = False
             edges = np.flatnonzero(st.alive)
-            cost, survivor, new = st.evaluate(edges)
-            order = np.argsort(cost, kind="stable")
-            order = order[cost[order] <= level * level * len(originals)]
-            used = np.zeros(len(st.alive), dtype=bool)
-            picked = []
-            budget = st.count - 3
-            for k in order.tolist():
-                a = int(edges[k])
-                b = int(st.nxt[a])
-                window = [int(st.prv[a]), a, b, int(st.nxt[b])]
-                if blocked[a] or used[window].any():
-                    continue
-                used[window] = True
-                picked.append(k)
-                if len(picked) >= budget:
-                    break
-            if not picked:
+            order = np.argsort(cost[edges], kind="stable")
+            order = order[cost[edges][order] <= level * level * len(originals)]
+            changed = _apply_round(st, edges, order, survivor[edges], new[edges])
+            if not changed:
                 break
-            picked = np.array(picked, dtype=np.int64)
-            ok = st.simple_after(edges[picked], new[picked])
-            if not ok.any():
-                blocked[edges[picked]] = True
-                continue
-            blocked[:] = False
-            for k in picked[ok].tolist():
-                st.apply(int(edges[k]), int(survivor[k]), new[k])
+            dirty[changed] = True
     order = []
     start = int(np.flatnonzero(st.alive)[0])
     v = start

@@ -1,0 +1,278 @@
+"""From N drawn outlines to one simplified common outline (boundary matching + simplification).
+
+Pipeline for one part (paper §3.1, steps 1 and 2):
+
+1. :func:`prepare_outline` checks each outline (finite, >= 3 distinct points, simple) and
+   orients it positively, remapping marker indices.
+2. Each outline is matched to the reference outline B0 (:func:`~.matching.match_outline`).
+3. Each outline is simplified on its own, enclosing, to half the tolerance: a fast pre-pass that
+   keeps its features and markers. The pre-simplified vertices of every outline are mapped into
+   B0's arc-length parameter and merged, so the common vertex list holds every outline's
+   features; every outline is sampled at all of them *on its pre-simplified polygon* (the
+   geometry does not change, so enclosure holds).
+4. The N outlines are simplified together (:func:`~.simplify.simplify_compatible`) to the
+   tolerance, measured against the original points; markers are locked.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import MappingError
+from .geometry import polygon_is_simple, scale_eps, signed_area
+from .matching import arc_length_parameters, match_outline
+from .simplify import simplify_compatible
+
+__all__ = ["PreparedOutline", "CommonOutline", "prepare_outline", "common_outline"]
+
+
+@dataclass(slots=True)
+class PreparedOutline:
+    """A checked, positively oriented outline.
+
+    Attributes
+    ----------
+    points : (n, 2) float ndarray
+    markers : list of int
+        Marker vertex indices into ``points``, in the caller's (corresponding) order.
+    reversed : bool
+        Whether the input was reversed to orient it positively.
+    """
+
+    points: np.ndarray
+    markers: list[int] = field(default_factory=list)
+    reversed: bool = False
+
+
+@dataclass(slots=True)
+class CommonOutline:
+    """N corresponding simplified outlines.
+
+    Attributes
+    ----------
+    positions : (N, M, 2) float ndarray
+        Vertex ``k`` of every outline corresponds; each outline is simple, positively
+        oriented and encloses its original.
+    markers : (K,) int ndarray
+        Indices of the marker vertices, in marker order.
+    max_error : (N,) float ndarray
+        Largest distance from an original point to its simplified outline.
+    union_count : int
+        Common vertices before the joint simplification.
+    """
+
+    positions: np.ndarray
+    markers: np.ndarray
+    max_error: np.ndarray
+    union_count: int
+
+
+def prepare_outline(points, markers=(), *, where=""):
+    """Check an outline and orient it positively.
+
+    Parameters
+    ----------
+    points : (n, 2) array_like
+        Closed outline (the closing point may be repeated).
+    markers : sequence of int
+        Marker vertex indices into ``points``.
+    where : str
+        Location for error messages (for example ``"pose 'b' part 0"``).
+
+    Returns
+    -------
+    PreparedOutline
+
+    Raises
+    ------
+    MappingError
+        Not an (n, 2) finite array, fewer than 3 distinct points, zero area, self-intersecting,
+        or markers out of range.
+    """
+    try:
+        p = np.asarray(points, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise MappingError(f"{where}: outline is not an array of points ({exc})",
+                           code="BAD_OUTLINE") from None
+    if p.ndim != 2 or p.shape[1] != 2:
+        raise MappingError(f"{where}: outline must be an (n, 2) array, got shape {p.shape}",
+                           code="BAD_OUTLINE")
+    if not np.all(np.isfinite(p)):
+        raise MappingError(f"{where}: outline has non-finite coordinates", code="BAD_OUTLINE")
+    n_in = len(p)
+    mk = [int(m) for m in markers]
+    for m in mk:
+        if not 0 <= m < n_in:
+            raise MappingError(f"{where}: marker {m} is not a vertex index in [0, {n_in})",
+                               code="MARKER_RANGE")
+    # drop repeated consecutive points (and a repeated closing point), remapping markers
+    keep = np.ones(n_in, dtype=bool)
+    if n_in:
+        same_as_next = np.all(p == np.roll(p, -1, axis=0), axis=1)
+        keep[same_as_next] = False
+        if not keep.any():
+            keep[0] = True
+    new_index = np.cumsum(keep) - 1
+
+    def next_kept(i):          # a dropped point equals the next one, so its marker moves there
+        while not keep[i]:
+            i = (i + 1) % n_in
+        return i
+
+    mk = [int(new_index[next_kept(m)]) for m in mk]
+    p = p[keep]
+    if len(p) < 3:
+        raise MappingError(f"{where}: outline needs at least 3 distinct points, has {len(p)}",
+                           code="DEGENERATE_OUTLINE")
+    area = signed_area(p)
+    if not abs(area) > scale_eps(p, 1e-6) ** 2:
+        raise MappingError(f"{where}: outline has zero area", code="DEGENERATE_OUTLINE")
+    if not polygon_is_simple(p):
+        raise MappingError(f"{where}: outline intersects itself (loops and slivers are not "
+                           "supported; split it into parts)", code="SELF_INTERSECTING")
+    rev = area < 0
+    if rev:
+        p = p[::-1].copy()
+        mk = [len(p) - 1 - m for m in mk]
+    if len(set(mk)) != len(mk):
+        raise MappingError(f"{where}: two markers are on the same point", code="MARKER_REPEATED")
+    return PreparedOutline(p, mk, rev)
+
+
+def _index_to_s(params, x):
+    """Float vertex index -> normalised arc length."""
+    n = len(params) - 1
+    return np.interp(np.mod(x, n), np.arange(n + 1), params)
+
+
+def _s_to_index(params, s):
+    n = len(params) - 1
+    return np.interp(np.mod(s, 1.0), params, np.arange(n + 1)) % n
+
+
+def _sample_on_polygon(poly, poly_params, original, x):
+    """Points on a simplified polygon standing for the original points at float indices ``x``.
+
+    The polygon's vertices sit at ``poly_params`` (float indices into ``original``, increasing
+    cyclically). Each ``x`` falls on the edge whose end parameters bracket it; its point is the
+    projection of the original point at ``x`` onto that edge, made monotone along the edge, so
+    the new vertex sits next to the original points it stands for and the polygon's geometry
+    does not change.
+    """
+    n = len(original)
+    order = np.argsort(poly_params, kind="stable")
+    pp, pv = poly_params[order], poly[order]
+    pp_ext = np.concatenate([pp, pp[:1] + n])
+    pv_ext = np.vstack([pv, pv[:1]])
+    x = np.mod(np.asarray(x, dtype=np.float64), n)
+    x = np.where(x < pp[0], x + n, x)          # the wrapping edge is the last one
+    k = np.clip(np.searchsorted(pp_ext, x, side="right") - 1, 0, len(pp_ext) - 2)
+    closed = np.vstack([original, original[:1]])
+    xm = np.mod(x, n)
+    fx = np.floor(xm).astype(np.int64)
+    frac = xm - fx
+    target = closed[fx] + frac[:, None] * (closed[fx + 1] - closed[fx])
+    a, b = pv_ext[k], pv_ext[k + 1]
+    d = b - a
+    dd = np.maximum(np.sum(d * d, axis=1), 1e-300)
+    t = np.clip(np.sum((target - a) * d, axis=1) / dd, 0.0, 1.0)
+    at_vertex = x == pp_ext[k]
+    # strictly increasing along each edge, in parameter order: running maximum blended with
+    # the rank (1% weight), so no two points coincide and none reaches the edge's end
+    srt = np.lexsort((x, k))
+    ks = k[srt]
+    first = np.r_[True, ks[1:] != ks[:-1]]
+    group = np.cumsum(first) - 1
+    ts = np.where(at_vertex[srt], 0.0, t[srt])
+    ts = np.maximum.accumulate(ts + group * 4.0) - group * 4.0     # running max per edge
+    pos_in_group = np.arange(len(ts)) - np.flatnonzero(first)[group]
+    size = np.bincount(group)[group]
+    rank = (pos_in_group + 1) / (size + 1.0)
+    ts = np.where(at_vertex[srt], 0.0, 0.99 * ts * (1 - 1.0 / (size + 1.0)) + 0.01 * rank)
+    t[srt] = ts
+    return a + t[:, None] * d
+
+
+def common_outline(outlines, reference=0, *, tolerance=1.0, refine=True):
+    """Match, merge and compatibly simplify N prepared outlines of one part.
+
+    Parameters
+    ----------
+    outlines : list of PreparedOutline, length N
+        All with the same number of markers.
+    reference : int
+        Index of B0 in ``outlines``.
+    tolerance : float
+        Largest distance between an original point and its simplified outline (> 0).
+    refine : bool
+        Refine the matching between markers by the turning-angle dynamic program.
+
+    Returns
+    -------
+    CommonOutline
+
+    Raises
+    ------
+    MappingError
+        Marker counts or orders disagree.
+    """
+    n_out = len(outlines)
+    ref = outlines[reference]
+    arcs = [arc_length_parameters(o.points) for o in outlines]
+    matches = []
+    for i, o in enumerate(outlines):
+        if i == reference:
+            matches.append(None)
+            continue
+        matches.append(match_outline(ref.points, o.points, ref.markers, o.markers, refine=refine))
+    # 1. each outline simplified on its own to half the tolerance (markers locked)
+    pre = []
+    for o in outlines:
+        n = len(o.points)
+        locked = np.zeros(n, dtype=bool)
+        locked[o.markers] = True
+        pre.append(simplify_compatible([o.points], o.points[None], np.arange(n, dtype=float)[None],
+                                       locked, 0.5 * tolerance))
+    # 2. all their vertices in B0's parameter, merged
+    s0 = []
+    for i, o in enumerate(outlines):
+        s = _index_to_s(arcs[i], pre[i].params[0])
+        if matches[i] is not None:
+            s = matches[i].inverse(s)
+        is_marker = np.isin(pre[i].kept, o.markers)
+        if i != reference:
+            s = s[~is_marker]         # markers come from B0's own marker vertices
+        s0.append(np.mod(s, 1.0))
+    s0 = np.unique(np.concatenate(s0))
+    ref_marker_s = arcs[reference][ref.markers] if ref.markers else np.zeros(0)
+    keep = np.concatenate([[True], np.diff(s0) > 1e-12])
+    s0 = s0[keep]
+    # 3. sample every outline at the merged parameters on its pre-simplified polygon
+    m = len(s0)
+    positions = np.empty((n_out, m, 2))
+    params = np.empty((n_out, m))
+    marker_vertex = np.array([int(np.argmin(np.abs(np.angle(np.exp(2j * np.pi * (s0 - sm))))))
+                              for sm in ref_marker_s], dtype=np.int64)
+    for i, o in enumerate(outlines):
+        n = len(o.points)
+        s = s0 if matches[i] is None else matches[i].forward(s0)
+        x = _s_to_index(arcs[i], s)
+        if o.markers:
+            x[marker_vertex] = np.asarray(o.markers, dtype=float)   # exact, despite round-off
+        positions[i] = _sample_on_polygon(pre[i].positions[0], pre[i].params[0], o.points, x)
+        if o.markers:
+            positions[i, marker_vertex] = o.points[o.markers]
+        params[i] = x
+    locked = np.zeros(m, dtype=bool)
+    locked[marker_vertex] = True
+    # 4. joint simplification against the original points
+    res = simplify_compatible([o.points for o in outlines], positions, params, locked, tolerance)
+    where = {int(v): k for k, v in enumerate(res.kept.tolist())}
+    markers = np.array([where[int(v)] for v in marker_vertex], dtype=np.int64)
+    for i in range(n_out):
+        if not polygon_is_simple(res.positions[i]):
+            raise MappingError(f"outline {i} is not simple after simplification",
+                               code="SIMPLIFICATION_FAILED")
+    return CommonOutline(res.positions, markers, res.max_error, m)
