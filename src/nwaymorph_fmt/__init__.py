@@ -14,6 +14,7 @@ __version__ = "0.1.0"
 
 from .errors import *  # noqa: F401,F403
 from .errors import __all__ as _error_names
+from .mapping import build_rig
 from .model import (
     Correspondence, Deformation, Domain, Image, Part, Path, PathKey, Pose, PoseSource, PoseSpace,
     Rig, Shape, Style, Texture, rig_from_meshes,
@@ -21,6 +22,7 @@ from .model import (
 
 __all__ = [
     "__version__",
+    "build_rig",
     "Correspondence", "Deformation", "Domain", "Image", "Part", "Path", "PathKey", "Pose",
     "PoseSource", "PoseSpace", "Rig", "Shape", "Style", "Texture", "rig_from_meshes",
     *_error_names,

@@ -167,6 +167,12 @@ def _sample_on_polygon(poly, poly_params, original, x):
     pp_ext = np.concatenate([pp, pp[:1] + n])
     pv_ext = np.vstack([pv, pv[:1]])
     x = np.mod(np.asarray(x, dtype=np.float64), n)
+    # snap to vertex parameters within round-off, so a vertex is not sampled on its neighbour
+    ring = np.concatenate([pp[-1:] - n, pp, pp[:1] + n])
+    at = np.clip(np.searchsorted(ring, x), 1, len(ring) - 1)
+    lower, upper = ring[at - 1], ring[at]
+    nearest = np.where(x - lower <= upper - x, lower, upper)
+    x = np.where(np.abs(x - nearest) < 1e-7, np.mod(nearest, n), x)
     x = np.where(x < pp[0], x + n, x)          # the wrapping edge is the last one
     k = np.clip(np.searchsorted(pp_ext, x, side="right") - 1, 0, len(pp_ext) - 2)
     closed = np.vstack([original, original[:1]])
@@ -180,7 +186,7 @@ def _sample_on_polygon(poly, poly_params, original, x):
     t = np.clip(np.sum((target - a) * d, axis=1) / dd, 0.0, 1.0)
     at_vertex = x == pp_ext[k]
     # strictly increasing along each edge, in parameter order: running maximum blended with
-    # the rank (1% weight), so no two points coincide and none reaches the edge's end
+    # the rank (weight 1e-3), so no two points coincide and none reaches the edge's end
     srt = np.lexsort((x, k))
     ks = k[srt]
     first = np.r_[True, ks[1:] != ks[:-1]]
@@ -190,7 +196,7 @@ def _sample_on_polygon(poly, poly_params, original, x):
     pos_in_group = np.arange(len(ts)) - np.flatnonzero(first)[group]
     size = np.bincount(group)[group]
     rank = (pos_in_group + 1) / (size + 1.0)
-    ts = np.where(at_vertex[srt], 0.0, 0.99 * ts * (1 - 1.0 / (size + 1.0)) + 0.01 * rank)
+    ts = np.where(at_vertex[srt], 0.0, (1 - 1e-3) * ts + 1e-3 * rank)
     t[srt] = ts
     return a + t[:, None] * d
 
@@ -219,6 +225,14 @@ def common_outline(outlines, reference=0, *, tolerance=1.0, refine=True):
         Marker counts or orders disagree.
     """
     n_out = len(outlines)
+    # markers in the order they appear along B0 (from its first marker): the same order must
+    # hold on every outline; the caller's order is restored at the end
+    perm = np.zeros(0, dtype=np.int64)
+    if outlines[reference].markers:
+        rm = np.asarray(outlines[reference].markers)
+        perm = np.argsort((rm - rm[0]) % len(outlines[reference].points), kind="stable")
+        outlines = [PreparedOutline(o.points, [o.markers[k] for k in perm], o.reversed)
+                    for o in outlines]
     ref = outlines[reference]
     arcs = [arc_length_parameters(o.points) for o in outlines]
     matches = []
@@ -270,7 +284,8 @@ def common_outline(outlines, reference=0, *, tolerance=1.0, refine=True):
     # 4. joint simplification against the original points
     res = simplify_compatible([o.points for o in outlines], positions, params, locked, tolerance)
     where = {int(v): k for k, v in enumerate(res.kept.tolist())}
-    markers = np.array([where[int(v)] for v in marker_vertex], dtype=np.int64)
+    markers = np.empty(len(marker_vertex), dtype=np.int64)
+    markers[perm] = [where[int(v)] for v in marker_vertex]
     for i in range(n_out):
         if not polygon_is_simple(res.positions[i]):
             raise MappingError(f"outline {i} is not simple after simplification",

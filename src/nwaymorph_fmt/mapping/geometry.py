@@ -20,6 +20,7 @@ __all__ = [
     "point_segment_distance",
     "segments_cross_edges",
     "segments_inside_polygon",
+    "diagonals_inside_polygon",
     "polygon_is_simple",
     "segment_pairs_meet",
     "candidate_edge_pairs",
@@ -324,6 +325,58 @@ def candidate_edge_pairs(e0, e1, eps):
     ok = (lo_s[second, 1] <= hi_s[first, 1]) & (lo_s[first, 1] <= hi_s[second, 1])
     i, j = order[first[ok]], order[second[ok]]
     return np.minimum(i, j), np.maximum(i, j)
+
+
+def diagonals_inside_polygon(polygon, i, j, eps=None):
+    """Whether the diagonals ``(i, j)`` between vertices of a simple polygon lie inside it.
+
+    Faster than :func:`segments_inside_polygon` because both ends are polygon vertices: a
+    diagonal is inside iff it properly crosses no edge, no other vertex lies on it, and its
+    midpoint is inside.
+
+    Parameters
+    ----------
+    polygon : (M, 2) array_like
+    i, j : (K,) int array_like
+        Vertex indices, ``i != j``.
+    eps : float, optional
+
+    Returns
+    -------
+    (K,) bool ndarray
+    """
+    poly = np.asarray(polygon, dtype=np.float64).reshape(-1, 2)
+    i = np.asarray(i, dtype=np.int64)
+    j = np.asarray(j, dtype=np.int64)
+    if eps is None:
+        eps = scale_eps(poly)
+    m = len(poly)
+    e0, e1 = poly, np.roll(poly, -1, axis=0)
+    ok = np.ones(len(i), dtype=bool)
+    step = max(1, _CHUNK_ELEMENTS // max(m, 1))
+    for s in range(0, len(i), step):
+        p, q = poly[i[s:s + step]], poly[j[s:s + step]]
+        d = (q - p)[:, None, :]
+        length = np.hypot(d[..., 0], d[..., 1])
+        o_v = d[..., 0] * (e0[None, :, 1] - p[:, None, 1]) - d[..., 1] * (e0[None, :, 0] - p[:, None, 0])
+        o_next = np.roll(o_v, -1, axis=1)                       # orientation of e1 = next vertex
+        f = (e1 - e0)[None]
+        o3 = f[..., 0] * (p[:, None, 1] - e0[None, :, 1]) - f[..., 1] * (p[:, None, 0] - e0[None, :, 0])
+        o4 = f[..., 0] * (q[:, None, 1] - e0[None, :, 1]) - f[..., 1] * (q[:, None, 0] - e0[None, :, 0])
+        proper = (o_v * o_next < 0) & (o3 * o4 < 0)
+        # a vertex (other than the ends) on the open diagonal
+        t = np.sum((e0[None] - p[:, None]) * d, axis=-1) / np.maximum(length * length, 1e-300)
+        near = np.abs(o_v) <= eps * length
+        tol = eps / np.maximum(length, 1e-300)
+        on = near & (t > tol) & (t < 1 - tol)
+        rows = np.arange(len(p))
+        on[rows, i[s:s + step]] = False
+        on[rows, j[s:s + step]] = False
+        ok[s:s + step] = ~(proper.any(axis=1) | on.any(axis=1)) & (length[:, 0] > eps)
+    idx = np.flatnonzero(ok)
+    if len(idx):
+        ok[idx] = points_in_polygon(0.5 * (poly[i[idx]] + poly[j[idx]]), poly)
+    return ok
 
 
 def polygon_is_simple(polygon, eps=None) -> bool:

@@ -231,6 +231,20 @@ class _State:
         gone = b if survivor == a else a
         u, w = self.prv[a], self.nxt[b]
         self.pos[:, survivor] = new
+        # the survivor's parameter follows its new position: the covered original point
+        # nearest to it (strictly between the neighbours' parameters, so the order holds)
+        for i in range(self.pos.shape[0]):
+            n = self.n[i]
+            pu, pw = self.par[i, u], self.par[i, w]
+            span = pw - pu if pw > pu else pw + n - pu
+            lo = int(np.floor(pu)) + 1
+            hi = int(np.ceil(pu + span)) - 1
+            if hi < lo:
+                continue
+            idx = np.arange(lo, hi + 1)
+            pts = self.orig[i][idx % n]
+            k = int(np.argmin(np.hypot(*(pts - new[i]).T)))
+            self.par[i, survivor] = float(idx[k] % n)
         self.alive[gone] = False
         self.count -= 1
         if gone == b:
