@@ -1,0 +1,62 @@
+"""Decoding image assets (texture sources) into RGBA pixel arrays.
+
+The bytes come from :func:`nwaymorph_fmt.io.assets.image_bytes`, which accepts base64
+``data:`` URIs and files relative to the rig's folder and refuses everything else (absolute
+paths, ``..``, URLs, symlinks out of the folder); here they are decoded with Pillow under a
+pixel limit, so a rig cannot exhaust memory with a decompression bomb.
+"""
+
+from __future__ import annotations
+
+import io
+
+import numpy as np
+
+from ..errors import LimitError, RigFormatError
+from ..io.assets import image_bytes
+
+__all__ = ["MAX_IMAGE_PIXELS", "decode_image"]
+
+MAX_IMAGE_PIXELS = 64 * 1024 * 1024
+
+
+def decode_image(image, base_dir=None, *, pointer=None, max_pixels=MAX_IMAGE_PIXELS) -> np.ndarray:
+    """Decode an image asset to straight-alpha RGBA pixels.
+
+    Parameters
+    ----------
+    image : Image
+    base_dir : str or os.PathLike, optional
+        Folder of the rig file, for relative file references.
+    pointer : str, optional
+        JSON pointer of the asset, to locate errors.
+    max_pixels : int
+        Larger images are refused before they are decoded.
+
+    Returns
+    -------
+    (H, W, 4) uint8 ndarray
+        Row 0 is the top; texture coordinates ``(x, y)`` address column x, row y.
+
+    Raises
+    ------
+    LimitError
+        If the image has more than ``max_pixels`` pixels.
+    UnsafeInputError
+        For references outside the rig's folder or URLs.
+    RigFormatError
+        If the bytes cannot be read or are not a decodable image.
+    """
+    from PIL import Image as PILImage
+
+    data = image_bytes(image.uri, base_dir, pointer=pointer)
+    try:
+        with PILImage.open(io.BytesIO(data)) as im:
+            if im.width * im.height > max_pixels:
+                raise LimitError(f"image is {im.width}x{im.height}, more than {max_pixels} pixels", pointer=pointer)
+            rgba = np.asarray(im.convert("RGBA"), dtype=np.uint8)
+    except LimitError:
+        raise
+    except (OSError, ValueError, PILImage.DecompressionBombError) as exc:
+        raise RigFormatError(f"cannot decode image {image.id!r}: {exc}", pointer=pointer) from None
+    return rgba
