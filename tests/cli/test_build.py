@@ -1,20 +1,18 @@
-"""`nwaymorph build`: inputs to a validated rig file, summary, notes, --embed, errors.
+"""`nwaymorph build`: drawings to a validated rig file through the real N-way mapping.
 
-The mesh comes from ``nwaymorph_fmt.mapping.build_rig``. These tests check the command's own
-work (importing, wiring the drawing into the rig, writing, reporting), so they run against a
-stand-in ``build_rig`` that meshes drawings whose poses have equally many outline points by
-triangulating the reference outline (``triangle``, no Steiner points) and reusing the triangles.
+Checked: the rig loads (so it validates), names, sources, styles and textures come from the
+drawing, no triangle is inverted in any pose, markers stay on the drawn marker points, every
+drawn outline point is inside or within the tolerance of the rig's outline, the summary, notes,
+--embed, and bad input (exit 2, nothing written).
 """
 
 from pathlib import Path
 
 import numpy as np
 import pytest
-import triangle as tr
 from lxml import etree
 
 import nwaymorph_fmt as nwm
-from nwaymorph_fmt import mapping
 from nwaymorph_fmt.cli import main
 from nwaymorph_fmt.cli.build import rig_summary
 from nwaymorph_fmt.model import rig_from_meshes
@@ -42,36 +40,7 @@ def svg_with_layers(path, hidden=True):
     return path
 
 
-def stand_in_build_rig(outlines, positions, markers=None, *, reference=None, part_ids=None, styles=None,
-                       tolerance=None, max_area=None, holes=None):
-    ref = np.asarray(outlines[reference], dtype=float)
-    n = len(ref)
-    if any(len(o) != n for o in outlines.values()):
-        raise mapping_error("stand-in needs equal outline lengths")
-    seg = np.c_[np.arange(n), (np.arange(n) + 1) % n]
-    mesh = tr.triangulate({"vertices": ref, "segments": seg}, "pQ")
-    tri = mesh["triangles"]
-    u, v = ref[tri[:, 1]] - ref[tri[:, 0]], ref[tri[:, 2]] - ref[tri[:, 0]]
-    area = u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]
-    tri = np.where((area < 0)[:, None], tri[:, ::-1], tri)
-    rig = rig_from_meshes(tri, {p: np.asarray(o, float) for p, o in outlines.items()}, positions,
-                          part_id=part_ids[0], reference_pose=reference)
-    stand_in_build_rig.calls.append({"markers": markers, "tolerance": tolerance, "max_area": max_area})
-    return rig
-
-
-def mapping_error(msg):
-    return nwm.MappingError(msg)
-
-
-@pytest.fixture
-def stand_in(monkeypatch):
-    stand_in_build_rig.calls = []
-    monkeypatch.setattr(mapping, "build_rig", stand_in_build_rig, raising=False)
-    return stand_in_build_rig
-
-
-def test_build_svg_layers_to_json(tmp_path, stand_in, capsys):
+def test_build_svg_layers_to_json(tmp_path, capsys):
     src = svg_with_layers(tmp_path / "hex.svg")
     out = tmp_path / "hex.json"
     assert main(["build", str(src), "-o", str(out), "--tolerance", "0.5", "--max-area", "40"]) == 0
@@ -84,11 +53,13 @@ def test_build_svg_layers_to_json(tmp_path, stand_in, capsys):
     part = rig.parts[0]
     assert part.shapes["P1"].source == "hex1"
     assert part.shapes["P0"].style.fill == pytest.approx((0x33 / 255, 0x66 / 255, 0x99 / 255, 1.0))
-    assert stand_in.calls == [{"markers": None, "tolerance": 0.5, "max_area": 40.0}]
+    assert part.correspondence.options["tolerance"] == 0.5 and part.correspondence.options["max_area"] == 40.0
     s = rig_summary(rig)
-    assert s["poses"] == 3 and s["parts"] == 1 and s["vertices"] == 6 and s["triangles"] == 4
-    assert f"3 poses, 1 parts, 6 vertices, 4 triangles, 0 Steiner points, smallest angle {s['min_angle']:.1f} deg" \
-        in captured.out
+    assert s["poses"] == 3 and s["parts"] == 1
+    assert s["triangles"] == len(part.triangles) and s["vertices"] == part.vertex_count
+    assert all(np.max(part.triangles) < len(shape.vertices) for shape in part.shapes.values())
+    assert (f"3 poses, 1 parts, {s['vertices']} vertices, {s['triangles']} triangles, " in captured.out
+            and f"smallest angle {s['min_angle']:.1f} deg" in captured.out)
 
 
 def test_rig_summary_smallest_angle_matches_a_closed_form():
@@ -99,7 +70,7 @@ def test_rig_summary_smallest_angle_matches_a_closed_form():
     assert rig_summary(rig)["min_angle"] == pytest.approx(45.0)
 
 
-def test_reference_option_and_markers_reach_the_mapping(tmp_path, stand_in):
+def test_reference_option_and_markers_reach_the_mapping(tmp_path):
     doc = (DATA / "svg" / "labels.svg").read_text()
     src = tmp_path / "labels.svg"
     src.write_text(doc)
@@ -117,10 +88,14 @@ def test_reference_option_and_markers_reach_the_mapping(tmp_path, stand_in):
     rig = nwm.load(out)
     assert rig.parts[0].correspondence.reference_pose == "closed"
     assert rig.pose("closed").position == (0.0, 0.0)
-    assert stand_in.calls[0]["markers"] == {"open": [0], "closed": [0]}
+    corr = rig.parts[0].correspondence
+    (marker,) = corr.markers["closed"]
+    # the marker vertex sits on the drawn marker point (the torso corner) in each pose
+    assert rig.parts[0].shapes["open"].vertices[marker].tolist() == [40, 35]
+    assert rig.parts[0].shapes["closed"].vertices[marker].tolist() == [42, 35]
 
 
-def test_build_one_image_keeps_the_texture(tmp_path, stand_in):
+def test_build_one_image_keeps_the_texture(tmp_path):
     out = tmp_path / "disc.json"
     assert main(["build", str(DATA / "images" / "disc.png"), "-o", str(out)]) == 0
     rig = nwm.load(out)
@@ -130,7 +105,7 @@ def test_build_one_image_keeps_the_texture(tmp_path, stand_in):
     assert np.allclose(shape.texture.uv, shape.vertices)  # the canvas is the image's pixel grid
 
 
-def test_embed_writes_the_rig_into_a_copy_of_the_svg(tmp_path, stand_in):
+def test_embed_writes_the_rig_into_a_copy_of_the_svg(tmp_path):
     src = svg_with_layers(tmp_path / "hex.svg")
     before = src.read_bytes()
     out = tmp_path / "hex-rig.svg"
@@ -146,7 +121,7 @@ def test_embed_writes_the_rig_into_a_copy_of_the_svg(tmp_path, stand_in):
     (["--tolerance", "0"], "--tolerance must be > 0"),
     (["--reference", "nope"], "no pose 'nope'"),
 ])
-def test_bad_options_exit_2_and_write_nothing(tmp_path, stand_in, capsys, argv_tail, words):
+def test_bad_options_exit_2_and_write_nothing(tmp_path, capsys, argv_tail, words):
     src = svg_with_layers(tmp_path / "hex.svg")
     out = tmp_path / "hex.json"
     assert main(["build", str(src), "-o", str(out), *argv_tail]) == 2
@@ -155,10 +130,60 @@ def test_bad_options_exit_2_and_write_nothing(tmp_path, stand_in, capsys, argv_t
     assert not out.exists()
 
 
-def test_bad_drawing_exits_2_with_location_and_writes_nothing(tmp_path, stand_in, capsys):
+def test_bad_drawing_exits_2_with_location_and_writes_nothing(tmp_path, capsys):
     out = tmp_path / "x.json"
     bad = DATA / "svg" / "bad" / "open_path.svg"
     assert main(["build", str(bad), "-o", str(out)]) == 2
     err = capsys.readouterr().err
     assert f"{bad}:3: layer 'Pose 1', element stroke7: open path" in err
+    assert not out.exists()
+
+
+def signed_areas(vertices, triangles):
+    a, b, c = (vertices[triangles[:, k]] for k in range(3))
+    u, v = b - a, c - a
+    return u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]
+
+
+def test_build_end_to_end_four_poses_two_parts_with_markers(tmp_path, capsys):
+    from nwaymorph_fmt.formats._outline import point_in_polygon
+    from nwaymorph_fmt.formats.svg_import import read_svg
+
+    src = DATA / "svg" / "waving.svg"
+    out = tmp_path / "waving.json"
+    tolerance = 1.0
+    assert main(["build", str(src), "-o", str(out), "--tolerance", str(tolerance)]) == 0
+    assert "4 poses, 2 parts" in capsys.readouterr().out
+    rig = nwm.load(out)
+    drawing = read_svg(src)
+    assert rig.pose_ids == ["arm0", "arm20", "arm40", "arm60"]
+    assert rig.positions.tolist() == [[0, 0], [1, 0], [0, 1], [1, 1]]
+    assert [p.id for p in rig.parts] == ["body", "head"]
+    for k, part in enumerate(rig.parts):
+        for pose in drawing.poses:
+            shape = part.shapes[pose.id]
+            assert shape.source == pose.parts[k].source
+            assert (signed_areas(shape.vertices, part.triangles) > 0).all(), (part.id, pose.id)
+            # every drawn point is inside the rig's outline or within the tolerance of it
+            loop = shape.vertices[part.boundary[0]]
+            drawn = pose.parts[k].outline
+            ab = np.roll(loop, -1, axis=0) - loop
+            t = np.clip(np.einsum("pij,ij->pi", drawn[:, None] - loop[None], ab) / np.einsum("ij,ij->i", ab, ab), 0, 1)
+            dist = np.min(np.linalg.norm(drawn[:, None] - (loop[None] + t[..., None] * ab[None]), axis=2), axis=1)
+            inside = np.array([point_in_polygon(p, loop) for p in drawn])
+            assert (inside | (dist <= tolerance + 1e-6)).all(), (part.id, pose.id)
+    body = rig.parts[0]
+    for pose in drawing.poses:
+        drawn = {m.label: pose.parts[0].outline[m.index] for m in pose.parts[0].markers}
+        got = body.shapes[pose.id].vertices[body.correspondence.markers[pose.id]]
+        # in corresponding order, starting at the reference's first marker in document order
+        assert np.allclose(got, [drawn["hand"], drawn["foot"]], atol=1e-9), pose.id
+    assert body.shapes["arm20"].style.fill == pytest.approx((0x44 / 255, 0xAA / 255, 0x77 / 255, 1.0))
+
+
+def test_parts_with_holes_are_refused_naming_the_element(tmp_path, capsys):
+    out = tmp_path / "c.json"
+    assert main(["build", str(DATA / "svg" / "character.svg"), "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "layer 'rest', element 'path2': part 'belt' has 1 hole(s)" in err
     assert not out.exists()

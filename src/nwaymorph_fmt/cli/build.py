@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import DrawingImportError
-from ..formats.drawing import drawing_to_rig, import_drawings
+from ..formats.drawing import build_from_drawing, import_drawings
 
 __all__ = ["add_args", "run", "rig_summary"]
 
@@ -60,7 +60,8 @@ def rig_summary(rig) -> dict:
     Returns
     -------
     dict
-        ``poses``, ``parts``, ``vertices``, ``triangles``, ``steiner`` (summed over parts) and
+        ``poses``, ``parts``, ``vertices``, ``triangles``, ``steiner`` (vertices not on an input
+        outline: triangulation Steiner points plus refinement vertices, summed over parts) and
         ``min_angle`` (degrees, smallest triangle angle over every part and pose).
     """
     angles = [_min_angle_degrees(s.vertices, part.triangles) for part in rig.parts for s in part.shapes.values()]
@@ -114,7 +115,7 @@ def run(args) -> int:
     options = {"tolerance": args.tolerance}
     if args.max_area is not None:
         options["max_area"] = args.max_area
-    rig = drawing_to_rig(drawing, args.reference, **options)
+    rig, build_report = build_from_drawing(drawing, args.reference, **options)
     report = validate(rig)
     if not report.ok:
         for issue in report.errors:
@@ -125,6 +126,6 @@ def run(args) -> int:
     s = rig_summary(rig)
     elapsed = time.perf_counter() - start
     print(f"{out}: {s['poses']} poses, {s['parts']} parts, {s['vertices']} vertices, {s['triangles']} triangles, "
-          f"{s['steiner']} Steiner points, smallest angle {s['min_angle']:.1f} deg, "
-          f"parts matched by {drawing.part_matching}, {elapsed:.2f} s")
+          f"{build_report.steiner} Steiner points ({s['steiner']} interior vertices), "
+          f"smallest angle {s['min_angle']:.1f} deg, parts matched by {drawing.part_matching}, {elapsed:.2f} s")
     return 0

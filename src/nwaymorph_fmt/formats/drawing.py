@@ -45,6 +45,7 @@ __all__ = [
     "import_drawings",
     "build_inputs",
     "apply_drawing",
+    "build_from_drawing",
     "drawing_to_rig",
     "read_source",
 ]
@@ -503,12 +504,12 @@ def apply_drawing(rig, drawing: Drawing):
     return rig
 
 
-def drawing_to_rig(drawing: Drawing, reference: str | None = None, **options):
-    """Build a rig from ``drawing`` with :func:`nwaymorph_fmt.build_rig`, then :func:`apply_drawing`.
+def build_from_drawing(drawing: Drawing, reference: str | None = None, **options):
+    """Build a rig from ``drawing`` with the N-way mapping, then :func:`apply_drawing`.
 
     A drawing with one part passes plain arrays (``outlines[pose] = (n, 2)``, ``markers[pose] =
-    [indices]``); with several parts, per-part lists. Holes are passed as ``holes=`` only when
-    some part has them.
+    [indices]``) to :func:`nwaymorph_fmt.mapping.build_rig_with_report`; with several parts,
+    per-part lists.
 
     Parameters
     ----------
@@ -516,30 +517,47 @@ def drawing_to_rig(drawing: Drawing, reference: str | None = None, **options):
     reference : str, optional
         Pose id or name; default the first pose.
     **options
-        Passed on to ``build_rig`` (``tolerance``, ``max_area``, ...).
+        Passed on to the mapping (``tolerance``, ``max_area``, ...).
+
+    Returns
+    -------
+    rig : Rig
+    report : nwaymorph_fmt.mapping.BuildReport
+        Steiner points, smallest angle, timings.
 
     Raises
     ------
     DrawingImportError
-        Unknown reference pose, inconsistent positions.
+        Unknown reference pose, inconsistent positions, or a part with holes (the mapping
+        meshes simply connected parts only), naming the pose and element.
     MappingError
         From the mapping itself.
     """
-    from ..mapping import build_rig
+    from ..mapping import build_rig_with_report
 
+    for pose in drawing.poses:
+        for part in pose.parts:
+            if part.holes:
+                where, src = _pose_location(pose)
+                raise DrawingImportError(
+                    f"{where}, element {part.source or part.id!r}: part {part.id!r} has {len(part.holes)} "
+                    "hole(s); the mapping meshes parts without holes: cut the ring open with a thin slit "
+                    "or split it into parts", source=src, line=part.line, code="HOLES_UNSUPPORTED")
     inputs = build_inputs(drawing, reference)
     single = len(inputs["part_ids"]) == 1
     pick = (lambda per_part: per_part[0]) if single else (lambda per_part: per_part)  # noqa: E731
     outlines = {p: pick(v) for p, v in inputs["outlines"].items()}
-    markers = {p: pick(v) for p, v in inputs["markers"].items()}
-    if not any(markers.values()):
-        markers = None
+    has_markers = any(m for per_part in inputs["markers"].values() for m in per_part)
+    markers = {p: pick(v) for p, v in inputs["markers"].items()} if has_markers else None
     kwargs = dict(options, reference=inputs["reference"], part_ids=inputs["part_ids"],
-                  styles={p: pick(v) for p, v in inputs["styles"].items()})
-    if any(h for per_part in inputs["holes"].values() for h in per_part):
-        kwargs["holes"] = {p: pick(v) for p, v in inputs["holes"].items()}
-    rig = build_rig(outlines, inputs["positions"], markers, **kwargs)
-    return apply_drawing(rig, drawing)
+                  styles={p: list(v) for p, v in inputs["styles"].items()})
+    rig, report = build_rig_with_report(outlines, inputs["positions"], markers, **kwargs)
+    return apply_drawing(rig, drawing), report
+
+
+def drawing_to_rig(drawing: Drawing, reference: str | None = None, **options):
+    """The rig of :func:`build_from_drawing` (without its build report)."""
+    return build_from_drawing(drawing, reference, **options)[0]
 
 
 def read_source(source, max_bytes: int) -> tuple[bytes, str]:
