@@ -197,7 +197,8 @@ def _paint(ctx, value, computed, el):
         rgba = _gradient_color(ctx, ref[1:]) if ref.startswith("#") else None
         if rgba is None and fallback.strip():
             return _paint(ctx, fallback.strip(), computed, el)
-        ctx.notes.append(f"paint {value!r} drawn as its first gradient stop colour")
+        where = f"{ctx.where}, " if ctx.where else ""
+        ctx.notes.append(f"{where}element {_describe(el)}: paint {value!r} drawn as its first gradient stop colour")
         return rgba
     return _color(value)
 
