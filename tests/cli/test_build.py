@@ -49,6 +49,7 @@ def test_build_svg_layers_to_json(tmp_path, capsys):
     rig = nwm.load(out)  # load validates
     assert [p.name for p in rig.poses] == ["P0", "P1", "P2"]
     assert [p.source.layer for p in rig.poses] == ["layer0", "layer1", "layer2"]
+    assert rig.poses[0].source.file == "hex.svg"  # relative to the rig file
     assert rig.positions.tolist() == [[0, 0], [1, 0], [-1, 0]]  # default layout: others on the unit circle
     part = rig.parts[0]
     assert part.shapes["P1"].source == "hex1"
@@ -120,6 +121,7 @@ def test_embed_writes_the_rig_into_a_copy_of_the_svg(tmp_path):
     (["--embed"], "ending in .svg"),
     (["--tolerance", "0"], "--tolerance must be > 0"),
     (["--reference", "nope"], "no pose 'nope'"),
+    (["--max-area", "-1"], "--max-area must be > 0"),
 ])
 def test_bad_options_exit_2_and_write_nothing(tmp_path, capsys, argv_tail, words):
     src = svg_with_layers(tmp_path / "hex.svg")
@@ -127,6 +129,13 @@ def test_bad_options_exit_2_and_write_nothing(tmp_path, capsys, argv_tail, words
     assert main(["build", str(src), "-o", str(out), *argv_tail]) == 2
     err = capsys.readouterr().err
     assert words in err and "Traceback" not in err
+    assert not out.exists()
+
+
+def test_embed_needs_an_svg_input(tmp_path, capsys):
+    out = tmp_path / "disc.svg"
+    assert main(["build", str(DATA / "images" / "disc.png"), "-o", str(out), "--embed"]) == 2
+    assert "--embed needs an SVG input" in capsys.readouterr().err
     assert not out.exists()
 
 

@@ -13,6 +13,7 @@ Examples:
 
 from __future__ import annotations
 
+import os
 import sys
 import time
 from pathlib import Path
@@ -104,6 +105,17 @@ def _write(rig, out, embed_source):
     write_bytes_atomic(out, embed_rig(data, dumps_rig(rig), name, rig.asset.version))
 
 
+def _relative_sources(rig, out):
+    """Pose sources relative to the rig file's folder (as the format asks), in POSIX form."""
+    base = out.resolve().parent
+    for pose in rig.poses:
+        if pose.source is not None and pose.source.file and not pose.source.file.startswith("<"):
+            try:
+                pose.source.file = Path(os.path.relpath(Path(pose.source.file).resolve(), base)).as_posix()
+            except ValueError:  # another drive on Windows: keep the name only
+                pose.source.file = Path(pose.source.file).name
+
+
 def run(args) -> int:
     from ..validate import validate
 
@@ -116,6 +128,7 @@ def run(args) -> int:
     if args.max_area is not None:
         options["max_area"] = args.max_area
     rig, build_report = build_from_drawing(drawing, args.reference, **options)
+    _relative_sources(rig, out)
     report = validate(rig)
     if not report.ok:
         for issue in report.errors:
