@@ -103,6 +103,21 @@ def test_optimised_svg_without_inkscape_attributes_keeps_poses_and_parts(charact
     assert [p.name for p in drawing.poses] == ["layer1", "layer2"]  # labels are gone: names fall back to ids
 
 
+@pytest.mark.parametrize("matrix", [(1, 0, np.tan(np.radians(40)), 1, 0, 0), (2, 0.5, -1.5, 0.4, 10, 20),
+                                    (2.598, 1.5, -0.25, 0.433, 0, 0)])
+def test_skewed_and_stretched_arcs_stay_within_tolerance(matrix):
+    # closed form: the ellipse (cx + rx cos t, cy + ry sin t) mapped by the matrix (a, b, c, d, e, f)
+    a, b, c, d, e, f = matrix
+    doc = layers(f'<g transform="matrix({a},{b},{c},{d},{e},{f})"><ellipse id="e" cx="20" cy="10" rx="15" ry="6"/></g>')
+    tolerance = 0.05
+    outline = read_svg(doc, SvgImportOptions(tolerance=tolerance)).poses[0].parts[0].outline
+    t = np.linspace(0, 2 * np.pi, 20000)
+    x, y = 20 + 15 * np.cos(t), 10 + 6 * np.sin(t)
+    truth = np.c_[a * x + c * y + e, b * x + d * y + f]
+    assert point_segment_distance(truth, outline).max() <= tolerance * 1.0001
+    assert point_segment_distance(outline, truth).max() < 1e-6
+
+
 def test_flattening_is_adaptive():
     coarse = read_svg(CHARACTER, SvgImportOptions(tolerance=1.0)).poses[0].parts[0].outline
     fine = read_svg(CHARACTER, SvgImportOptions(tolerance=0.01)).poses[0].parts[0].outline

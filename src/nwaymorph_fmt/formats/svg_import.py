@@ -277,7 +277,7 @@ def _svg_path(ctx, el, tag):
 
 
 def _flatten(path, tol):
-    """Subpaths of a transformed, reified Path as ``(points, closed)`` polylines."""
+    """Subpaths of an svgelements Path as ``(points, closed)`` polylines, within ``tol`` of it."""
     loops, cur = [], None
     for seg in path:
         if isinstance(seg, se.Move):
@@ -313,13 +313,18 @@ def _loops(ctx, el, matrix, where):
     """Outer outline and holes of a shape element, in canvas coordinates."""
     tag = _local(el)
     path = _svg_path(ctx, el, tag)
-    a, c, e, b, d, f = matrix[0, 0], matrix[0, 1], matrix[0, 2], matrix[1, 0], matrix[1, 1], matrix[1, 2]
-    path = path * se.Matrix(a, b, c, d, e, f)
-    path.reify()
+    # Flatten in the element's own coordinates, then map the points: an affine map stretches
+    # distances by at most its largest singular value, so flattening to tol / sigma keeps the
+    # canvas error within tol. (Transforming the path first is not exact: svgelements re-fits
+    # arcs under skew or non-uniform scale to an ellipse with a different parameterisation.)
+    linear, shift = matrix[:2, :2], matrix[:2, 2]
+    sigma = float(np.linalg.svd(linear, compute_uv=False)[0])
+    if not sigma > 0 or abs(np.linalg.det(linear)) <= 1e-12 * sigma * sigma:
+        raise ctx.error("the transform flattens the shape to a line or a point", el, "DEGENERATE")
     eps = ctx.tol * 1e-3
     loops = []
-    for points, closed in _flatten(path, ctx.tol):
-        p = np.asarray(points, dtype=np.float64)
+    for points, closed in _flatten(path, ctx.tol / sigma):
+        p = np.asarray(points, dtype=np.float64) @ linear.T + shift
         if len(p) < 2:
             continue  # a lone moveto draws nothing
         if not closed and np.hypot(*(p[-1] - p[0])) > max(eps, 1e-9):
