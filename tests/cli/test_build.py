@@ -43,7 +43,7 @@ def svg_with_layers(path, hidden=True):
 def test_build_svg_layers_to_json(tmp_path, capsys):
     src = svg_with_layers(tmp_path / "hex.svg")
     out = tmp_path / "hex.json"
-    assert main(["build", str(src), "-o", str(out), "--tolerance", "0.5", "--max-area", "40"]) == 0
+    assert main(["build", str(src), "-o", str(out), "--tolerance", "0.5", "--max-area", "300"]) == 0
     captured = capsys.readouterr()
     assert "hidden layer 'ghost' skipped" in captured.err
     rig = nwm.load(out)  # load validates
@@ -54,7 +54,7 @@ def test_build_svg_layers_to_json(tmp_path, capsys):
     part = rig.parts[0]
     assert part.shapes["P1"].source == "hex1"
     assert part.shapes["P0"].style.fill == pytest.approx((0x33 / 255, 0x66 / 255, 0x99 / 255, 1.0))
-    assert part.correspondence.options["tolerance"] == 0.5 and part.correspondence.options["max_area"] == 40.0
+    assert part.correspondence.options["tolerance"] == 0.5 and part.correspondence.options["max_area"] == 300.0
     s = rig_summary(rig)
     assert s["poses"] == 3 and s["parts"] == 1
     assert s["triangles"] == len(part.triangles) and s["vertices"] == part.vertex_count
