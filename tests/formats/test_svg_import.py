@@ -194,6 +194,24 @@ def test_several_files_one_pose_each():
     assert [p.source for p in drawing.poses[1].parts] == ["leg", "arm"]
 
 
+def test_clones_in_the_document_are_expanded_with_their_transform():
+    xl = 'xmlns:xlink="http://www.w3.org/1999/xlink"'
+    doc = layers('<path id="head" d="M 0 0 L 10 0 L 10 8 Z" nwaymorph:part="head"/>',
+                 '<use id="clone1" xlink:href="#head" x="5" y="1" transform="rotate(90)" nwaymorph:part="head"/>')
+    doc = doc.replace(b"<svg ", f"<svg {xl} ".encode(), 1)
+    drawing = read_svg(doc)
+    clone = drawing.poses[1].parts[0]
+    assert clone.source == "clone1" and clone.id == "head"
+    # rotate(90) then translate(5, 1): (x, y) -> (-(y + 1), x + 5)
+    assert np.allclose(clone.outline, [[-1, 5], [-1, 15], [-9, 15]])
+
+
+def test_clone_cycles_are_an_error():
+    with pytest.raises(DrawingImportError, match="refers to itself") as info:
+        read_svg(layers('<rect width="4" height="4"/><g id="g"><use id="u" href="#g"/></g>'))
+    assert info.value.code == "CLONE_CYCLE"
+
+
 def test_registered_as_entry_point():
     assert registry.for_filename("importers", "x.SVG").id == "svg"
 

@@ -18,7 +18,8 @@ Reads SVG 1.1 / SVG 2 documents (https://www.w3.org/TR/SVG2/) as written by Inks
 
 Security: the XML is parsed by lxml with entity resolution, DTD loading and network access
 off; documents declaring entities are refused; no ``href`` is ever followed outside the
-document (``<use>`` and ``<image>`` are skipped with a note).
+document (``<use>`` clones of elements in the same file are expanded; other ``<use>`` and every
+``<image>`` are skipped with a note).
 """
 
 from __future__ import annotations
@@ -370,6 +371,7 @@ class _Layer:
         self.ctx, self.where = ctx, where
         self.parts: list[DrawnPart] = []
         self.markers: list[tuple] = []  # (label, centre, radius, part hint, element)
+        self.uses: list = []  # <use> elements being expanded, outermost first
 
     def walk(self, el, matrix, inherited, opacity):
         tag = _local(el)
@@ -388,8 +390,31 @@ class _Layer:
                 self.walk(child, matrix, computed, opacity)
         elif tag in _SHAPES:
             self.shape(el, tag, matrix, computed, opacity)
+        elif tag == "use":
+            self.clone(el, matrix, computed, opacity)
         else:
             self.ctx.notes.append(f"{self.where}: <{tag}> {_describe(el)} skipped (only closed shapes are parts)")
+
+    def clone(self, el, matrix, computed, opacity):
+        """An Inkscape clone: ``<use href="#id">`` of an element in the same document."""
+        href = el.get(f"{{{XLINK_NS}}}href") or el.get("href") or ""
+        target = self.ctx.ids.get(href[1:]) if href.startswith("#") else None
+        if target is None:
+            why = "its reference is outside the document, never followed" if not href.startswith("#") \
+                else f"{href} is not in the document"
+            self.ctx.notes.append(f"{self.where}: <use> {_describe(el)} skipped ({why})")
+            return
+        if any(u is el for u in self.uses):  # every cycle comes back to the same <use>
+            raise self.ctx.error(f"the clone refers to itself through {href}", el, "CLONE_CYCLE")
+        x, y = (_length(self.ctx, el.get(k), el, k) for k in ("x", "y"))
+        matrix = matrix @ np.array([[1.0, 0.0, x], [0.0, 1.0, y], [0.0, 0.0, 1.0]])
+        self.uses.append(el)
+        try:
+            children = list(target) if _local(target) == "symbol" else [target]
+            for child in children:
+                self.walk(child, matrix, computed, opacity)
+        finally:
+            self.uses.pop()
 
     def shape(self, el, tag, matrix, computed, opacity):
         label = el.get(_LABEL)
@@ -410,9 +435,16 @@ class _Layer:
             return
         outer, holes = _loops(self.ctx, el, matrix, self.where)
         scale = math.sqrt(abs(np.linalg.det(matrix[:2, :2])))
+        source, key = el.get("id"), el.get(f"{_NWM}part")
+        if self.uses:  # a clone: the <use> element is the part's identity
+            use = self.uses[0]
+            direct = len(self.uses) == 1 and use.get(f"{{{XLINK_NS}}}href", use.get("href")) == f"#{source}"
+            source = use.get("id") if direct else f"{use.get('id')}/{source}"
+            label = (use.get(_LABEL) or label) if direct else label
+            key = (use.get(f"{_NWM}part") or key) if direct else key
         self.parts.append(DrawnPart(
             outline=outer, holes=holes, style=_style(self.ctx, computed, opacity, scale, el),
-            source=el.get("id"), label=label, part_key=el.get(f"{_NWM}part"), line=el.sourceline))
+            source=source, label=label, part_key=key, line=el.sourceline))
 
     def snap_markers(self):
         seen = {}
