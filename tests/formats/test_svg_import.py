@@ -212,6 +212,17 @@ def test_clone_cycles_are_an_error():
     assert info.value.code == "CLONE_CYCLE"
 
 
+def test_labels_become_valid_ids():
+    doc = layers('<rect inkscape:label=" arm/left " width="4" height="4"/>',
+                 '<rect inkscape:label=" arm/left " width="5" height="4"/>', labels=["up/down", "~side"])
+    drawing = read_svg(doc)
+    assert drawing.pose_ids == ["up-down", "-side"]
+    assert [p.name for p in drawing.poses] == ["up/down", "~side"]
+    assert drawing.poses[0].parts[0].id == "arm-left"
+    with pytest.raises(DrawingImportError, match="not a valid id"):
+        read_svg(layers('<rect width="4" height="4"/>').replace(b'id="layer0"', b'id="layer0" nwaymorph:pose="a/b"'))
+
+
 def test_registered_as_entry_point():
     assert registry.for_filename("importers", "x.SVG").id == "svg"
 

@@ -28,7 +28,7 @@ from PIL import UnidentifiedImageError
 from ..errors import DrawingImportError, LimitError
 from ..model import Canvas, Image, PoseSource, Style
 from ._outline import first_crossing, signed_area
-from .drawing import Drawing, DrawnPart, DrawnPose, DrawnTexture, merge_drawings, read_source
+from .drawing import Drawing, DrawnPart, DrawnPose, DrawnTexture, as_id, merge_drawings, read_source
 
 __all__ = ["BitmapImportOptions", "BitmapImporter", "read_bitmap", "alpha_outlines"]
 
@@ -192,7 +192,7 @@ def read_bitmap(source, options: BitmapImportOptions | None = None, *, finish: b
         outline, holes, dropped = alpha_outlines(alpha, options.tolerance, options.min_hole_area)
     except ValueError as exc:
         raise DrawingImportError(f"{exc}: nothing to outline", source=name, code="EMPTY_IMAGE") from None
-    stem = Path(name).stem
+    stem = as_id(Path(name).stem, "image")
     notes = [f"{name}: {dropped} smaller opaque piece(s) left out (only the largest is used)"] if dropped else []
     media, uri = _data_uri(img, data)
     asset = Image(id=f"{stem}-image", uri=uri, width=img.size[0], height=img.size[1], media_type=media)

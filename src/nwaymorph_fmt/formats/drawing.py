@@ -48,9 +48,19 @@ __all__ = [
     "build_from_drawing",
     "drawing_to_rig",
     "read_source",
+    "as_id",
 ]
 
 PART_MATCHING = ("attribute", "label", "id", "order")
+
+
+def as_id(text: str, fallback: str) -> str:
+    """``text`` made a valid rig id: trimmed, ``/`` and ``~`` (JSON pointer characters) as ``-``.
+
+    Returns ``fallback`` when nothing is left.
+    """
+    out = str(text).strip().replace("/", "-").replace("~", "-").strip()
+    return out or fallback
 
 
 @dataclass(slots=True)
@@ -274,11 +284,14 @@ def match_parts(poses: list[DrawnPose]) -> str:
                     source=src, code="PART_MATCH")
             continue
         order = keyed[0]
+        ids = [as_id(k, f"part{n}") for n, k in enumerate(order)]
+        if len(set(ids)) != len(ids):
+            continue
         for pose, keys in zip(poses, keyed):
             by_key = dict(zip(keys, pose.parts))
             pose.parts = [by_key[k] for k in order]
-            for k, part in zip(order, pose.parts):
-                part.id = k
+            for pid, part in zip(ids, pose.parts):
+                part.id = pid
         return tier
     counts = [len(pose.parts) for pose in poses]
     if len(set(counts)) != 1:
@@ -288,7 +301,7 @@ def match_parts(poses: list[DrawnPose]) -> str:
             f"{where} has {counts[bad]} closed shapes but pose {reference.name!r} has {counts[0]}; "
             "give corresponding shapes the same nwaymorph:part id", source=src, code="PART_MATCH")
     for k, ref_part in enumerate(reference.parts):
-        pid = ref_part.part_key or ref_part.label or ref_part.source or f"part{k}"
+        pid = as_id(ref_part.part_key or ref_part.label or ref_part.source or "", f"part{k}")
         for pose in poses:
             pose.parts[k].id = pid
     ids = [p.id for p in reference.parts]
@@ -399,7 +412,7 @@ def merge_drawings(drawings: list[Drawing], stems: list[str] | None = None) -> D
     width = height = 0.0
     for k, d in enumerate(drawings):
         if stems is not None and len(d.poses) == 1 and not d.poses[0].explicit_id:
-            d.poses[0].id = stems[k]
+            d.poses[0].id = as_id(stems[k], f"pose{k}")
             if not d.poses[0].source.layer:
                 d.poses[0].name = stems[k]
         poses.extend(d.poses)

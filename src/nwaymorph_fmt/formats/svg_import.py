@@ -39,7 +39,7 @@ from ..model import Canvas, PoseSource, Style
 from ._outline import (
     arc_pieces, bezier_pieces, clean_loop, first_crossing, point_in_polygon, signed_area, snap_to_outline,
 )
-from .drawing import Drawing, DrawnPart, DrawnPose, Marker, merge_drawings, read_source
+from .drawing import Drawing, DrawnPart, DrawnPose, Marker, as_id, merge_drawings, read_source
 
 __all__ = ["NWAYMORPH_NS", "SvgImportOptions", "SvgImporter", "read_svg"]
 
@@ -549,7 +549,10 @@ def _pose(ctx, el, matrix, name, layer_id, stem):
         raise ctx.error(f"{where} has no closed shapes", None, "EMPTY_LAYER", line=el.sourceline)
     layer.snap_markers()
     explicit = el.get(f"{_NWM}pose")
-    return DrawnPose(id=explicit or name, name=name, position=_position(ctx, el, where),
+    if explicit is not None and as_id(explicit, "") != explicit:
+        raise ctx.error(f"{where}: nwaymorph:pose={explicit!r} is not a valid id (no '/', '~' or surrounding "
+                        "spaces)", None, "BAD_ATTRIBUTE", line=el.sourceline)
+    return DrawnPose(id=explicit or as_id(name, f"pose{el.sourceline}"), name=name, position=_position(ctx, el, where),
                      source=PoseSource(file=ctx.source, layer=layer_id), parts=layer.parts,
                      explicit_id=explicit is not None)
 
