@@ -223,8 +223,12 @@ def test_labels_become_valid_ids():
         read_svg(layers('<rect width="4" height="4"/>').replace(b'id="layer0"', b'id="layer0" nwaymorph:pose="a/b"'))
 
 
-def test_registered_as_entry_point():
-    assert registry.for_filename("importers", "x.SVG").id == "svg"
+def test_registered_as_entry_point_and_reads_a_rig():
+    plugin = registry.for_filename("importers", "x.SVG")
+    assert plugin.id == "svg" and plugin.sniff(CHARACTER.read_bytes()[:200])
+    rig = plugin.read(DATA / "waving.svg", tolerance=1.0, reference="arm20")
+    assert rig.pose_ids == ["arm0", "arm20", "arm40", "arm60"]
+    assert rig.parts[0].correspondence.reference_pose == "arm20"
 
 
 # ----------------------------------------------------------------------------- bad input

@@ -28,7 +28,7 @@ from PIL import UnidentifiedImageError
 from ..errors import DrawingImportError, LimitError
 from ..model import Canvas, Image, PoseSource, Style
 from ._outline import first_crossing, signed_area
-from .drawing import Drawing, DrawnPart, DrawnPose, DrawnTexture, as_id, merge_drawings, read_source
+from .drawing import Drawing, DrawingImporter, DrawnPart, DrawnPose, DrawnTexture, as_id, merge_drawings, read_source
 
 __all__ = ["BitmapImportOptions", "BitmapImporter", "read_bitmap", "alpha_outlines"]
 
@@ -204,7 +204,7 @@ def read_bitmap(source, options: BitmapImportOptions | None = None, *, finish: b
     return merge_drawings([drawing]) if finish else drawing
 
 
-class BitmapImporter:
+class BitmapImporter(DrawingImporter):
     """The ``bitmap`` importer plugin (entry point ``nwaymorph_fmt.importers``)."""
 
     id = "bitmap"
@@ -212,12 +212,9 @@ class BitmapImporter:
     extensions = (".png", ".webp", ".gif", ".tif", ".tiff", ".bmp", ".jpg", ".jpeg")
     media_type = "image/png"
     Options = BitmapImportOptions
+    reader = staticmethod(read_bitmap)
 
     @staticmethod
     def sniff(prefix: bytes) -> bool:
         """Whether ``prefix`` starts like a PNG, GIF or WebP file."""
         return prefix.startswith((b"\x89PNG\r\n\x1a\n", b"GIF8")) or (prefix[:4] == b"RIFF" and prefix[8:12] == b"WEBP")
-
-    def read_drawing(self, source, options: BitmapImportOptions | None = None, *, finish: bool = True) -> Drawing:
-        """See :func:`read_bitmap`."""
-        return read_bitmap(source, options, finish=finish)

@@ -49,6 +49,7 @@ __all__ = [
     "drawing_to_rig",
     "read_source",
     "as_id",
+    "DrawingImporter",
 ]
 
 PART_MATCHING = ("attribute", "label", "id", "order")
@@ -597,3 +598,30 @@ def read_source(source, max_bytes: int) -> tuple[bytes, str]:
     if len(data) > max_bytes:
         raise LimitError(f"file is larger than the limit of {max_bytes} bytes", source=str(name))
     return data, str(name)
+
+
+class DrawingImporter:
+    """Base of the importer plugins: ``read_drawing`` gives a :class:`Drawing`, ``read`` a rig.
+
+    Subclasses set ``id``, ``name``, ``extensions``, ``media_type``, ``Options`` and ``reader``
+    (a function ``reader(source, options, *, finish) -> Drawing``).
+    """
+
+    id = ""
+    name = ""
+    extensions: tuple[str, ...] = ()
+    media_type = ""
+    Options = None
+    reader = None
+
+    def read_drawing(self, source, options=None, *, finish: bool = True) -> Drawing:
+        """Read ``source`` (path, bytes or binary file) into a :class:`Drawing`."""
+        return type(self).reader(source, options, finish=finish)
+
+    def read(self, source, options=None, **build_options):
+        """Read ``source`` and build a rig from it (:func:`drawing_to_rig`).
+
+        ``build_options`` go to the mapping (``reference``, ``tolerance``, ``max_area``, ...).
+        """
+        reference = build_options.pop("reference", None)
+        return drawing_to_rig(self.read_drawing(source, options), reference, **build_options)

@@ -39,7 +39,7 @@ from ..model import Canvas, PoseSource, Style
 from ._outline import (
     arc_pieces, bezier_pieces, clean_loop, first_crossing, point_in_polygon, signed_area, snap_to_outline,
 )
-from .drawing import Drawing, DrawnPart, DrawnPose, Marker, as_id, merge_drawings, read_source
+from .drawing import Drawing, DrawingImporter, DrawnPart, DrawnPose, Marker, as_id, merge_drawings, read_source
 
 __all__ = ["NWAYMORPH_NS", "SvgImportOptions", "SvgImporter", "read_svg"]
 
@@ -611,7 +611,7 @@ def read_svg(source, options: SvgImportOptions | None = None, *, finish: bool = 
     return merge_drawings([drawing]) if finish else drawing
 
 
-class SvgImporter:
+class SvgImporter(DrawingImporter):
     """The ``svg`` importer plugin (entry point ``nwaymorph_fmt.importers``)."""
 
     id = "svg"
@@ -619,13 +619,10 @@ class SvgImporter:
     extensions = (".svg",)
     media_type = "image/svg+xml"
     Options = SvgImportOptions
+    reader = staticmethod(read_svg)
 
     @staticmethod
     def sniff(prefix: bytes) -> bool:
         """Whether ``prefix`` (the first bytes of a file) looks like SVG."""
         return b"<svg" in prefix[:4096]
-
-    def read_drawing(self, source, options: SvgImportOptions | None = None, *, finish: bool = True) -> Drawing:
-        """See :func:`read_svg`."""
-        return read_svg(source, options, finish=finish)
 
