@@ -20,6 +20,7 @@ __all__ = ["main", "COMMANDS"]
 # subcommand name -> module in this package
 COMMANDS = {
     "validate": "validate",
+    "build": "build",
     "pose": "pose",
     "weights": "weights",
     "deform": "deform",
