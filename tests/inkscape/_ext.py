@@ -37,20 +37,6 @@ class DataDirMixin:
         return super().data_file(filename, *parts, check_exists=check_exists and filename != "refs")
 
 
-def _needs_build():
-    import pytest
-
-    from nwaymorph_fmt.cli import COMMANDS
-
-    # `nwaymorph build` is written on its own branch; until it is on main the tests that run it
-    # are expected to fail (strict: they must pass the moment the command exists)
-    return pytest.mark.xfail("build" not in COMMANDS, reason="`nwaymorph build` is not on main yet",
-                             strict=True, raises=(AssertionError, SystemExit, OSError))
-
-
-needs_build = _needs_build()
-
-
 def nwaymorph_bin():
     """The nwaymorph console script of the Python running the tests."""
     path = Path(sys.executable).parent / "nwaymorph"

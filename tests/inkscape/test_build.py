@@ -13,7 +13,7 @@ from inkex.tester import ComparisonMixin, TestCase
 from inkex.tester.filters import Compare, CompareNumericFuzzy
 
 from ._ext import (
-    NS, SVG_DATA, DataDirMixin, assert_aborts, embedded_rig, layers, needs_build, path_points, run_extension, validate_svg,
+    NS, SVG_DATA, DataDirMixin, assert_aborts, embedded_rig, layers, path_points, run_extension, validate_svg,
 )
 
 import nwaymorph_build  # noqa: E402  (found through _ext's sys.path entry)
@@ -27,7 +27,6 @@ class WithoutMappingOutput(Compare):
         return re.sub(rb'(<path id="nwaymorph-mesh-[^"]*"[^>]*?) d="[^"]*"', rb'\1 d="MESH"', contents)
 
 
-@needs_build
 class BuildGolden(DataDirMixin, ComparisonMixin, TestCase):
     effect_class = nwaymorph_build.NwaymorphBuild
     compare_file = "svg/poses.svg"
@@ -44,7 +43,6 @@ def _build(*args, document=SVG_DATA / "poses.svg"):
     return out
 
 
-@needs_build
 def test_the_embedded_rig_is_valid_and_the_mesh_is_drawn_from_it():
     out = _build("--max_area=500")
     assert validate_svg(out).ok
@@ -68,7 +66,6 @@ def test_the_embedded_rig_is_valid_and_the_mesh_is_drawn_from_it():
     assert areas.min() > 0 and areas.max() <= 500 * (1 + 1e-9)
 
 
-@needs_build
 def test_positions_given_on_layers_are_kept_and_rebuilding_replaces_our_layers(tmp_path):
     first = _build()
     (tmp_path / "first.svg").write_bytes(first)
@@ -85,7 +82,6 @@ def test_positions_given_on_layers_are_kept_and_rebuilding_replaces_our_layers(t
     assert sorted((float(c.get("cx")), float(c.get("cy"))) for c in space.iter("{*}circle")) == [(0, 0), (0, 2)]
 
 
-@needs_build
 def test_the_commands_error_reaches_the_user_in_one_line(tmp_path):
     doc = tmp_path / "open.svg"
     doc.write_text('<svg xmlns="http://www.w3.org/2000/svg" xmlns:inkscape="http://www.inkscape.org/namespaces/'

@@ -17,7 +17,7 @@ from pathlib import Path
 import pytest
 from PIL import Image
 
-from ._ext import NS, ROOT, SVG_DATA, embedded_rig, layers, needs_build, nwaymorph_bin
+from ._ext import NS, ROOT, SVG_DATA, embedded_rig, layers, nwaymorph_bin
 
 SYSTEM_PYTHON = "/usr/bin/python3"  # the python3 Debian's inkscape package depends on
 
@@ -129,7 +129,6 @@ def test_effects_under_inkex_12_and_inkscape_resave(rig_env):
     assert b"<animate" in animated
 
 
-@needs_build
 def test_build_an_example_then_inkscape_saves_a_valid_rig(rig_env):
     example = ROOT / "examples" / "wave" / "wave.svg"
     built = rig_env["tmp"] / "wave-built.svg"
@@ -150,7 +149,6 @@ def test_build_an_example_then_inkscape_saves_a_valid_rig(rig_env):
     assert Image.open(png).size == (512, 512)
 
 
-@needs_build
 def test_a_build_failure_is_one_line_in_inkscape(rig_env):
     broken = rig_env["tmp"] / "open-path.svg"
     broken.write_text(
