@@ -78,20 +78,28 @@ def validate_svg(svg_bytes):
 
 
 def run_extension(cls, *args):
-    """Run extension class ``cls`` on ``args`` as Inkscape does; returns (output bytes, stderr, exit status).
+    """Run extension class ``cls`` on ``args`` (the document first) as Inkscape does.
 
-    The exit status is ``None`` when the extension finished, else inkex's abort status.
+    Returns (output bytes, stderr text, exit status); the exit status is ``None`` when the
+    extension finished, else inkex's abort status.
     """
     import contextlib
     import io
 
     out, err = io.BytesIO(), io.StringIO()
     status = None
+    saved = os.environ.get("DOCUMENT_PATH")
+    os.environ["DOCUMENT_PATH"] = str(args[0])  # as Inkscape sets it: the document's own file
     with contextlib.redirect_stderr(err):
         try:
             cls().run([str(a) for a in args], output=out)
         except SystemExit as stop:
             status = stop.code
+        finally:
+            if saved is None:
+                os.environ.pop("DOCUMENT_PATH", None)
+            else:
+                os.environ["DOCUMENT_PATH"] = saved
     return out.getvalue(), err.getvalue(), status
 
 

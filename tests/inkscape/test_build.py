@@ -94,3 +94,15 @@ def test_a_document_without_layers_is_refused_before_running_anything(tmp_path):
     doc = tmp_path / "flat.svg"
     doc.write_text('<svg xmlns="http://www.w3.org/2000/svg"><path d="M0,0 L9,0 L9,9 Z"/></svg>', encoding="utf-8")
     assert_aborts(nwaymorph_build.NwaymorphBuild, doc, says="no visible top-level layer")
+
+
+def test_the_builds_notes_are_shown(tmp_path):
+    # a hidden layer is left out of the rig; Inkscape shows the command's note after the build
+    text = (SVG_DATA / "poses.svg").read_text(encoding="utf-8").replace(
+        "</svg>", '<g inkscape:groupmode="layer" id="draft" inkscape:label="draft" style="display:none">'
+                  '<path id="d1" d="M 0,0 L 9,0 L 9,9 Z"/></g></svg>')
+    (tmp_path / "hidden.svg").write_text(text, encoding="utf-8")
+    out, err, status = run_extension(nwaymorph_build.NwaymorphBuild, tmp_path / "hidden.svg")
+    assert status is None
+    assert [p["id"] for p in embedded_rig(out)["poses"]] == ["rest", "lean"]
+    assert err.strip().splitlines() == ["nwaymorph build: note: hidden.svg: hidden layer 'draft' skipped"]

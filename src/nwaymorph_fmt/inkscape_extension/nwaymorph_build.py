@@ -53,7 +53,8 @@ class NwaymorphBuild(inkex.EffectExtension):
         with nwc.TempFolder() as tmp:
             nwc.write_document(self.svg, tmp.path(name))
             # run in the folder, with a relative name: the rig's source.file is the document's name
-            nwc.run_nwaymorph(command, "build", name, "-o", "nwaymorph-rig.json", *args, cwd=tmp.root)
+            notes = []
+            nwc.run_nwaymorph(command, "build", name, "-o", "nwaymorph-rig.json", *args, cwd=tmp.root, notes=notes)
             with open(tmp.path("nwaymorph-rig.json"), encoding="utf-8") as fh:
                 text = fh.read()
         try:
@@ -66,6 +67,8 @@ class NwaymorphBuild(inkex.EffectExtension):
             self.draw_mesh(rig)
         if self.options.draw_pose_space:
             nwc.draw_pose_space(self.svg, rig)
+        for note in notes:  # e.g. a hidden layer left out: Inkscape shows these after the build
+            inkex.errormsg(note)
 
     def store_positions(self, rig):
         """Write each pose's position onto its layer, so Set pose-space position shows and edits it."""

@@ -123,8 +123,11 @@ def _one_line(stderr, status, what):
     return last
 
 
-def run_nwaymorph(command, *args, timeout=TIMEOUT, cwd=None):
+def run_nwaymorph(command, *args, timeout=TIMEOUT, cwd=None, notes=None):
     """Run ``command + args``; returns its standard output.
+
+    With a list as ``notes``, the command's notes (``nwaymorph CMD: note: ...`` lines on
+    standard error, e.g. a hidden layer skipped) are appended to it.
 
     The child does not inherit Inkscape's PYTHONPATH (its extension folder would shadow
     modules of the nwaymorph installation).
@@ -150,8 +153,11 @@ def run_nwaymorph(command, *args, timeout=TIMEOUT, cwd=None):
     except subprocess.TimeoutExpired:
         raise inkex.AbortExtension(f"{what} did not finish within {timeout} s") from None
     stdout = done.stdout.decode("utf-8", "replace")
+    stderr = done.stderr.decode("utf-8", "replace")
     if done.returncode != 0:
-        raise inkex.AbortExtension(_one_line(done.stderr.decode("utf-8", "replace"), done.returncode, what))
+        raise inkex.AbortExtension(_one_line(stderr, done.returncode, what))
+    if notes is not None:
+        notes.extend(ln.strip() for ln in stderr.splitlines() if _NOTE.match(ln.strip()))
     return stdout
 
 
