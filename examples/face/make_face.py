@@ -32,11 +32,14 @@ def head(jaw=0.0, cheeks=0.0):
 
 
 def eye(cx, cy, openness, tilt=0.0, size=1.0):
-    t = np.linspace(0, 2 * np.pi, 20, endpoint=False)
-    x = 26 * size * np.cos(t)
-    y = 14 * size * openness * np.sin(t) - 6 * size * (1 - openness) * np.cos(t) ** 2 * np.sign(np.sin(t) + 1e-9)
-    c, s = np.cos(tilt), np.sin(tilt)
-    return np.stack([cx + c * x - s * y, cy + s * x + c * y], axis=1)
+    """An almond: upper lid arc over a flatter lower lid; ``openness`` scales the lid gap."""
+    s = np.linspace(-1.0, 1.0, 11)
+    x = 26.0 * size * s
+    upper = -14.0 * size * openness * (1 - s**2) ** 0.8
+    lower = 8.0 * size * openness * (1 - s**2) ** 0.9 + 2.0
+    pts = np.concatenate([np.stack([x, upper], 1), np.stack([x[::-1][1:-1], lower[::-1][1:-1]], 1)])
+    c, sn = np.cos(tilt), np.sin(tilt)
+    return np.stack([cx + c * pts[:, 0] - sn * pts[:, 1], cy + sn * pts[:, 0] + c * pts[:, 1]], axis=1)
 
 
 def brow(cx, cy, lift, tilt):
