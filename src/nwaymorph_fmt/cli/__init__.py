@@ -19,6 +19,7 @@ __all__ = ["main", "COMMANDS"]
 # subcommand name -> module in this package
 COMMANDS = {
     "validate": "validate",
+    "studio": "studio",
 }
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2

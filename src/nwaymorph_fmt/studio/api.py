@@ -1,0 +1,431 @@
+"""The studio's JSON API without HTTP: one open rig, its interpolators, and what the page asks.
+
+:class:`StudioSession` holds the rig opened from a file (the *working* rig: pose moves change it
+in memory) and answers the API calls documented in ``docs/studio.md``. Each method takes
+already-decoded arguments and returns a JSON-ready value, or raises :class:`ApiError` with the
+HTTP status the server should send. Writing is confined to the opened file, or a save-as name
+inside the same folder.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import threading
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import NwaymorphError
+from ..io import rig_to_dict, save
+from ..io.assets import image_bytes
+from ..io.limits import DEFAULT_LIMITS, Limits
+from ..io.read import RawDocument, parse_document
+from ..validate import validate_document
+from .simplify import clean_samples, simplify_samples
+
+__all__ = ["ApiError", "StudioSession", "MODES", "frame_to_json", "default_interpolator"]
+
+MODES = ("rigid", "linear")
+SAVE_SUFFIXES = (".json", ".svg")
+# a save-as / export file name: one plain name, no folders, no leading dot
+_PLAIN_NAME = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_. -]{0,127}$")
+_MAX_FIELD = 256
+
+
+class ApiError(NwaymorphError):
+    """A refused API call; ``status`` is the HTTP status, ``issues`` validator issues if any."""
+
+    default_code = "BAD_REQUEST"
+
+    def __init__(self, status, message, *, code=None, issues=None, pointer=None):
+        super().__init__(message, code=code, pointer=pointer)
+        self.status = int(status)
+        self.issues = issues or []
+
+    def as_json(self) -> dict:
+        err = {"code": self.code, "message": self.message}
+        if self.pointer:
+            err["pointer"] = self.pointer
+        if self.issues:
+            err["issues"] = self.issues
+        return {"error": err}
+
+
+def default_interpolator(rig, mode, shear_limiting):
+    """The real solver: ``nwaymorph_fmt.solve.Interpolator`` with the page's toggles."""
+    from ..solve import Interpolator
+
+    return Interpolator(rig, mode=mode, shear_limiting=shear_limiting)
+
+
+def _color(c):
+    return None if c is None else [float(x) for x in c]
+
+
+def style_to_json(style) -> dict:
+    """A :class:`~nwaymorph_fmt.model.Style` as the API sends it (colours as [r, g, b, a] in [0, 1])."""
+    return {"fill": _color(style.fill), "stroke": _color(style.stroke),
+            "stroke_width": float(style.stroke_width), "opacity": float(style.opacity)}
+
+
+def frame_to_json(frame, pose_ids, *, mode, shear_limiting) -> dict:
+    """A :class:`~nwaymorph_fmt.solve.frame.Frame` as ``GET /api/frame`` returns it.
+
+    Parameters
+    ----------
+    frame : Frame
+    pose_ids : list of str
+        Rig pose order (the order of ``frame.weights`` and ``texture_weights``).
+    mode : str
+    shear_limiting : bool
+
+    Returns
+    -------
+    dict
+        ``point``, ``mode``, ``shear_limiting``, ``weights`` ({pose id: weight}) and ``parts``
+        (list in the rig's part order of {``id``, ``vertices`` [[x, y], ...], ``style``,
+        ``texture_weights`` {pose id: weight}}).
+    """
+    parts = []
+    for part_id, pf in frame.parts.items():
+        parts.append({
+            "id": part_id,
+            "vertices": np.asarray(pf.vertices, dtype=np.float64).tolist(),
+            "style": style_to_json(pf.style),
+            "texture_weights": dict(zip(pose_ids, np.asarray(pf.texture_weights, dtype=float).tolist())),
+        })
+    return {
+        "point": [float(frame.point[0]), float(frame.point[1])],
+        "mode": mode,
+        "shear_limiting": bool(shear_limiting),
+        "weights": dict(zip(pose_ids, np.asarray(frame.weights, dtype=float).tolist())),
+        "parts": parts,
+    }
+
+
+def _finite(value, name) -> float:
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise ApiError(400, f"{name} must be a number, not {value!r}", code="BAD_PARAMETER") from None
+    if not math.isfinite(x):
+        raise ApiError(400, f"{name} must be finite, not {value!r}", code="BAD_PARAMETER")
+    return x
+
+
+def _flag(value, name) -> bool:
+    if isinstance(value, bool):
+        return value
+    text = str(value).lower()
+    if text in ("1", "true", "yes", "on"):
+        return True
+    if text in ("0", "false", "no", "off"):
+        return False
+    raise ApiError(400, f"{name} must be true or false, not {value!r}", code="BAD_PARAMETER")
+
+
+def _issue_json(issue) -> dict:
+    return {"severity": issue.severity, "code": issue.code, "pointer": issue.pointer, "message": issue.message}
+
+
+def _plain_name(name, suffixes, what) -> str:
+    if not isinstance(name, str) or not _PLAIN_NAME.match(name) or ".." in name or name.strip() != name:
+        raise ApiError(400, f"{what} must be a plain file name in the rig's folder (no folders), not {name!r}",
+                       code="BAD_FILE_NAME")
+    if suffixes and not name.lower().endswith(suffixes):
+        raise ApiError(400, f"{what} must end with one of {', '.join(suffixes)}", code="BAD_FILE_NAME")
+    return name
+
+
+class StudioSession:
+    """One rig opened in the studio.
+
+    Parameters
+    ----------
+    rig_path : str or os.PathLike
+        The rig file (``.json`` or ``.svg`` with an embedded rig); the only file saves go to,
+        besides save-as names inside its folder.
+    interpolator_factory : callable, optional
+        ``factory(rig, mode, shear_limiting) -> object`` with ``frame((u, v)) -> Frame`` and
+        ``weight_array(points) -> (M, N)``; default :func:`default_interpolator`.
+    limits : Limits, optional
+        Reading limits for rigs sent to ``PUT /api/rig``.
+
+    Raises
+    ------
+    RigFormatError, SchemaError
+        The file cannot be read or is not a valid rig.
+    """
+
+    def __init__(self, rig_path, *, interpolator_factory=None, limits: Limits = DEFAULT_LIMITS):
+        from ..io import load
+
+        self.path = Path(rig_path).resolve()
+        self.folder = self.path.parent
+        self.limits = limits
+        self.rig = load(self.path, limits=limits)
+        self._factory = interpolator_factory or default_interpolator
+        self._interpolators: dict = {}
+        self._lock = threading.RLock()
+        self.dirty = False
+
+    # -- reading ---------------------------------------------------------------------------
+
+    def info(self) -> dict:
+        """``GET /api/info``: file name, modes, exporters, unsaved changes."""
+        return {"file": self.path.name, "modes": list(MODES), "dirty": self.dirty,
+                "shear_limiting": bool(self.rig.pose_space.shear_limiting),
+                "exporters": self.exporters()}
+
+    def rig_document(self) -> dict:
+        """``GET /api/rig``: the working rig as its JSON document."""
+        with self._lock:
+            return rig_to_dict(self.rig)
+
+    def interpolator(self, mode="rigid", shear_limiting=None):
+        """The cached interpolator of the working rig for a mode and shear-limiting choice."""
+        if mode not in MODES:
+            raise ApiError(400, f"mode must be one of {', '.join(MODES)}, not {mode!r}", code="BAD_PARAMETER")
+        with self._lock:
+            shear = self.rig.pose_space.shear_limiting if shear_limiting is None else bool(shear_limiting)
+            key = (mode, shear)
+            if key not in self._interpolators:
+                self._interpolators[key] = self._factory(self.rig, mode, shear)
+            return self._interpolators[key], shear
+
+    def frame(self, query) -> dict:
+        """``GET /api/frame?u=U&v=V[&mode=rigid|linear][&shear=1|0]``."""
+        if "u" not in query or "v" not in query:
+            raise ApiError(400, "u and v are required", code="BAD_PARAMETER")
+        u, v = _finite(query["u"], "u"), _finite(query["v"], "v")
+        mode = query.get("mode", "rigid")
+        shear = _flag(query["shear"], "shear") if "shear" in query else None
+        interp, shear = self.interpolator(mode, shear)
+        with self._lock:
+            pose_ids = self.rig.pose_ids
+        return frame_to_json(interp.frame((u, v)), pose_ids, mode=mode, shear_limiting=shear)
+
+    def weight_field(self, query) -> dict:
+        """``GET /api/field?n=N``: raw weights on an N x N grid over the pose-space domain."""
+        n = int(_finite(query.get("n", 48), "n"))
+        if not 2 <= n <= _MAX_FIELD:
+            raise ApiError(400, f"n must be between 2 and {_MAX_FIELD}", code="BAD_PARAMETER")
+        interp, _ = self.interpolator("rigid", None)
+        with self._lock:
+            dom = self.rig.pose_space.resolved_domain(self.rig.positions)
+            pose_ids = self.rig.pose_ids
+        us = np.linspace(dom.min[0], dom.max[0], n)
+        vs = np.linspace(dom.min[1], dom.max[1], n)
+        grid = np.stack(np.meshgrid(us, vs), axis=-1).reshape(-1, 2)  # row-major: v rows, u columns
+        w = np.asarray(interp.weight_array(grid), dtype=np.float64).reshape(n * n, len(pose_ids))
+        return {"n": n, "domain": {"min": list(dom.min), "max": list(dom.max)}, "poses": pose_ids,
+                "weights": np.round(w, 5).ravel().tolist()}
+
+    def image(self, image_id) -> tuple[bytes, str]:
+        """``GET /api/image/ID``: an image asset's bytes and media type (relative files stay in the folder)."""
+        with self._lock:
+            try:
+                asset = self.rig.image(image_id)
+            except KeyError:
+                raise ApiError(404, f"no image {image_id!r}", code="NOT_FOUND") from None
+        try:
+            return image_bytes(asset.uri, self.folder), asset.media_type
+        except NwaymorphError as err:
+            raise ApiError(404, err.message, code=err.code) from None
+
+    # -- editing ---------------------------------------------------------------------------
+
+    def set_positions(self, body) -> dict:
+        """``POST /api/poses`` ``{"positions": {pose id: [u, v]}}``: move poses in the working rig.
+
+        The weights are recomputed (a new interpolator); the file is not written until ``PUT /api/rig``.
+        """
+        if not isinstance(body, dict) or not isinstance(body.get("positions"), dict):
+            raise ApiError(400, 'body must be {"positions": {pose id: [u, v], ...}}', code="BAD_BODY")
+        with self._lock:
+            ids = set(self.rig.pose_ids)
+            new = {}
+            for pid, p in body["positions"].items():
+                if pid not in ids:
+                    raise ApiError(400, f"no pose {pid!r}", code="UNRESOLVED_REFERENCE")
+                if not isinstance(p, list) or len(p) != 2:
+                    raise ApiError(400, f"position of {pid!r} must be [u, v]", code="BAD_BODY")
+                new[pid] = (_finite(p[0], f"{pid}.u"), _finite(p[1], f"{pid}.v"))
+            old = {p.id: p.position for p in self.rig.poses}
+            for pose in self.rig.poses:
+                pose.position = new.get(pose.id, pose.position)
+            pts = self.rig.positions
+            close = np.linalg.norm(pts[:, None] - pts[None], axis=-1) + np.eye(len(pts))
+            problem = None
+            if np.any(close < 1e-9):
+                problem = ApiError(422, "two poses would sit at the same point", code="POSE_POSITIONS_COINCIDENT")
+            else:
+                try:
+                    self._interpolators = {}
+                    self.interpolator("rigid", None)
+                except NwaymorphError as err:
+                    problem = ApiError(422, err.message, code=err.code)
+            if problem is not None:
+                for pose in self.rig.poses:
+                    pose.position = old[pose.id]
+                self._interpolators = {}
+                raise problem
+            self.dirty = True
+            return {"positions": {p.id: list(p.position) for p in self.rig.poses}}
+
+    def put_rig(self, body: bytes, save_as=None) -> dict:
+        """``PUT /api/rig[?save_as=NAME]``: validate the sent rig, back up the file, save atomically.
+
+        Returns
+        -------
+        dict
+            ``saved`` (file name), ``backup`` (backup file name or None), ``warnings``.
+
+        Raises
+        ------
+        ApiError
+            400 not JSON, 422 with the validator's issues when the rig has errors.
+        """
+        try:
+            raw = parse_document(body, "<request>", self.limits)
+        except NwaymorphError as err:
+            raise ApiError(400, str(err), code=err.code) from None
+        if raw.container != "json":
+            raise ApiError(400, "send the rig as JSON", code="BAD_BODY")
+        report, rig = validate_document(raw, limits=self.limits)
+        if report.errors or rig is None:
+            issues = [_issue_json(i) for i in report.errors]
+            raise ApiError(422, f"the rig has {len(report.errors)} validation error(s); nothing was saved",
+                           code="INVALID_RIG", issues=issues)
+        target = self.path if save_as is None else self.folder / _plain_name(save_as, SAVE_SUFFIXES, "save_as")
+        with self._lock:
+            backup = self._backup(target)
+            rig.base_dir = str(self.folder)
+            try:
+                save(rig, target)
+            except (OSError, NwaymorphError) as err:
+                raise ApiError(500, f"could not save {target.name}: {err}", code="SAVE_FAILED") from None
+            self.rig, self.path = rig, target
+            self._interpolators = {}
+            self.dirty = False
+        return {"saved": target.name, "backup": backup,
+                "warnings": [_issue_json(i) for i in report.warnings]}
+
+    def _backup(self, target: Path):
+        """Copy the current bytes of ``target`` to ``target.bak`` (atomically); None if it is new."""
+        from ..io.atomic import write_bytes_atomic
+
+        if not target.exists():
+            return None
+        backup = target.with_name(target.name + ".bak")
+        try:
+            write_bytes_atomic(backup, target.read_bytes())
+        except OSError as err:
+            raise ApiError(500, f"could not back up {target.name}: {err.strerror or err}; nothing was saved",
+                           code="SAVE_FAILED") from None
+        return backup.name
+
+    # -- gestures and paths ----------------------------------------------------------------
+
+    def simplify(self, body) -> dict:
+        """``POST /api/simplify`` ``{"samples": [[t, u, v], ...], "tolerance": x}`` -> cleaned samples and keys."""
+        if not isinstance(body, dict) or "samples" not in body:
+            raise ApiError(400, 'body must be {"samples": [[t, u, v], ...], "tolerance": x}', code="BAD_BODY")
+        try:
+            samples = clean_samples(body["samples"])
+            keep = simplify_samples(samples, body.get("tolerance", 0.01))
+        except NwaymorphError as err:
+            raise ApiError(400, err.message, code=err.code) from None
+        keys = [{"time": float(samples[i, 0]), "point": [float(samples[i, 1]), float(samples[i, 2])]}
+                for i in keep.tolist()]
+        return {"samples": samples.tolist(), "keys": keys}
+
+    def _with_path(self, value):
+        """The working rig and the index of a path given by id, or with a path document added.
+
+        A path document (an unsaved take) replaces the path with the same id, if any, in a
+        validated copy; the poses and parts are the working rig's, so its interpolators apply.
+        """
+        from ..io.json_codec import rig_from_dict
+
+        with self._lock:
+            if isinstance(value, str):
+                for k, path in enumerate(self.rig.paths):
+                    if path.id == value:
+                        return self.rig, k
+                raise ApiError(404, f"no path {value!r} in the rig", code="NOT_FOUND")
+            if not isinstance(value, dict):
+                raise ApiError(400, "path must be a path id or a path document", code="BAD_BODY")
+            doc = rig_to_dict(self.rig)
+        others = [p for p in doc.get("paths", []) if p.get("id") != value.get("id")]
+        doc["paths"] = others + [value]
+        report, _ = validate_document(RawDocument(doc, "<request>"), limits=self.limits)
+        errors = [i for i in report.errors if i.pointer.startswith(f"/paths/{len(others)}")] or report.errors
+        if errors:
+            raise ApiError(422, "the path is not valid", code="INVALID_PATH", issues=[_issue_json(i) for i in errors])
+        rig = rig_from_dict(doc)
+        rig.base_dir = str(self.folder)
+        return rig, len(others)
+
+    def sample_path(self, body) -> dict:
+        """``POST /api/path/sample`` ``{"path": id or path document, "fps": f}`` -> frame times and points.
+
+        The path is evaluated exactly as exporters do (keys with easing and interpolation, or
+        recorded samples), so the page's playback matches the exported animation.
+        """
+        from ..anim import sample_path
+
+        if not isinstance(body, dict) or "path" not in body:
+            raise ApiError(400, 'body must be {"path": ..., "fps": f}', code="BAD_BODY")
+        rig, k = self._with_path(body["path"])
+        fps = _finite(body.get("fps", rig.paths[k].fps), "fps")
+        if not 0 < fps <= 1000:
+            raise ApiError(400, "fps must be in (0, 1000]", code="BAD_PARAMETER")
+        try:
+            times, points = sample_path(rig.paths[k], fps, pointer=f"/paths/{k}")
+        except NwaymorphError as err:
+            raise ApiError(422, err.message, code=err.code) from None
+        return {"fps": fps, "times": np.asarray(times).tolist(), "points": np.asarray(points).tolist()}
+
+    # -- export ----------------------------------------------------------------------------
+
+    def exporters(self) -> list:
+        """Installed exporters as ``[{"id", "name", "extensions"}]`` (empty if none load)."""
+        from ..formats import registry
+
+        out = []
+        for info in registry.available("exporters"):
+            if getattr(info, "error", None) is None:
+                out.append({"id": info.id, "name": info.name, "extensions": list(info.extensions)})
+        return out
+
+    def export(self, body) -> dict:
+        """``POST /api/export`` ``{"path": id or path document, "format": id, "file": NAME, "fps": f}``.
+
+        Bakes the path on the working rig and writes ``NAME`` inside the rig's folder through
+        the exporter plugin, like ``nwaymorph export`` (the exporter's default options).
+        """
+        from ..anim import bake
+        from ..formats import registry
+
+        if not isinstance(body, dict) or "path" not in body:
+            raise ApiError(400, 'body must be {"path": ..., "format": id, "file": name}', code="BAD_BODY")
+        name = _plain_name(body.get("file"), (), "file")
+        fmt = body.get("format")
+        if not isinstance(fmt, str):
+            raise ApiError(400, "format must be an exporter id", code="BAD_PARAMETER")
+        try:
+            exporter = registry.get("exporters", fmt)
+        except NwaymorphError as err:
+            raise ApiError(400, err.message, code=err.code) from None
+        fps = None if body.get("fps") is None else _finite(body["fps"], "fps")
+        interp, _ = self.interpolator(body.get("mode", "rigid"), body.get("shear"))
+        rig, k = self._with_path(body["path"])
+        try:
+            clip = bake(rig, rig.paths[k].id, fps=fps, interpolator=interp)
+            result = exporter.write(clip, self.folder / name, None)
+        except NwaymorphError as err:
+            raise ApiError(422, str(err), code=err.code) from None
+        files = [Path(f["path"]).name for f in result.get("files", [])] if isinstance(result, dict) else []
+        return {"written": files or [name], "frames": len(clip.frames)}

@@ -1,0 +1,673 @@
+// nwaymorph studio: the pose-space page. Plain JavaScript, canvas 2D, no build step.
+// Talks to the server's JSON API (docs/studio.md); the rig document in S.rig is the page's
+// working copy, sent whole by Save.
+"use strict";
+
+const S = {
+  rig: null, info: null, poseIds: [], colors: [], field: null, fieldImage: null,
+  mode: "rigid", shear: true, frame: null, images: {}, thumbs: {},
+  selected: -1, dirty: false,
+  want: null, inflight: false, frameCount: 0, latencies: [], pending: null,
+  drag: null, armed: false, recording: null, pointer: null,
+  play: { on: false, t: 0, start: 0, from: 0, times: null, points: null, pathIndex: -1 },
+};
+const $ = (id) => document.getElementById(id);
+const space = () => $("space");
+const preview = () => $("preview");
+
+// ---------------------------------------------------------------------------------- API
+
+async function api(method, url, body) {
+  const opt = { method, headers: {} };
+  if (body !== undefined) {
+    opt.headers["Content-Type"] = "application/json";
+    opt.body = typeof body === "string" ? body : JSON.stringify(body);
+  }
+  const res = await fetch(url, opt);
+  const data = await res.json().catch(() => ({ error: { message: res.statusText } }));
+  if (!res.ok) {
+    const err = new Error((data.error && data.error.message) || res.statusText);
+    err.status = res.status; err.issues = (data.error && data.error.issues) || [];
+    throw err;
+  }
+  return data;
+}
+
+function status(text, isError) {
+  const el = $("status");
+  el.textContent = text; el.classList.toggle("error", !!isError);
+}
+
+function showIssues(issues) {
+  const ul = $("issues"); ul.textContent = "";
+  for (const i of issues || []) {
+    const li = document.createElement("li");
+    li.textContent = `${i.pointer || "/"}: ${i.severity || "error"} ${i.code} ${i.message}`;
+    ul.appendChild(li);
+  }
+}
+
+function setDirty(d) { S.dirty = d; $("dirty").hidden = !d; }
+
+// ------------------------------------------------------------------- pose-space geometry
+
+function domain() {
+  const f = S.field;
+  if (f) return f.domain;
+  const p = S.rig.poses.map((q) => q.position);
+  const lo = [Math.min(...p.map((x) => x[0])), Math.min(...p.map((x) => x[1]))];
+  const hi = [Math.max(...p.map((x) => x[0])), Math.max(...p.map((x) => x[1]))];
+  const m = Math.max(0.5 * Math.max(hi[0] - lo[0], hi[1] - lo[1]), 1);
+  return { min: [lo[0] - m, lo[1] - m], max: [hi[0] + m, hi[1] + m] };
+}
+
+// domain -> canvas (CSS px), aspect preserved, v pointing up
+function spaceTransform() {
+  const c = space(), d = domain(), pad = 12;
+  const w = c.clientWidth || c.width, h = c.clientHeight || c.height;
+  const du = d.max[0] - d.min[0], dv = d.max[1] - d.min[1];
+  const s = Math.min((w - 2 * pad) / du, (h - 2 * pad) / dv);
+  const ox = (w - s * du) / 2, oy = (h - s * dv) / 2;
+  return { s, ox, oy, d };
+}
+function toScreen(u, v) {
+  const t = spaceTransform();
+  return [t.ox + (u - t.d.min[0]) * t.s, t.oy + (t.d.max[1] - v) * t.s];
+}
+function toSpace(x, y) {
+  const t = spaceTransform();
+  return [t.d.min[0] + (x - t.ox) / t.s, t.d.max[1] - (y - t.oy) / t.s];
+}
+
+function poseColors(n) {
+  const out = [];
+  for (let i = 0; i < n; i++) {
+    const h = (i * 360 / n + 200) % 360;
+    out.push(hsl(h, 0.65, 0.55));
+  }
+  return out;
+}
+function hsl(h, s, l) {
+  const k = (n) => (n + h / 30) % 12, a = s * Math.min(l, 1 - l);
+  const f = (n) => l - a * Math.max(-1, Math.min(k(n) - 3, 9 - k(n), 1));
+  return [f(0) * 255, f(8) * 255, f(4) * 255];
+}
+
+// ------------------------------------------------------------------------- weight field
+
+function buildFieldImage() {
+  const f = S.field, n = f.n, N = f.poses.length;
+  const cv = document.createElement("canvas"); cv.width = n; cv.height = n;
+  const ctx = cv.getContext("2d"), img = ctx.createImageData(n, n);
+  for (let r = 0; r < n; r++) {            // grid row r is v = min + r*step; image row 0 is the top (max v)
+    for (let c = 0; c < n; c++) {
+      const base = (r * n + c) * N;
+      let R = 0, G = 0, B = 0, tot = 0;
+      for (let i = 0; i < N; i++) {
+        const w = Math.max(0, Math.min(1, f.weights[base + i]));
+        R += w * S.colors[i][0]; G += w * S.colors[i][1]; B += w * S.colors[i][2]; tot += w;
+      }
+      const o = ((n - 1 - r) * n + c) * 4;
+      tot = tot || 1;
+      img.data[o] = 255 - 0.55 * (255 - R / tot);   // pastel: mix with white so drawings stay readable
+      img.data[o + 1] = 255 - 0.55 * (255 - G / tot);
+      img.data[o + 2] = 255 - 0.55 * (255 - B / tot);
+      img.data[o + 3] = 255;
+    }
+  }
+  ctx.putImageData(img, 0, 0);
+  S.fieldImage = cv;
+}
+
+async function loadField() {
+  S.field = await api("GET", "/api/field?n=64");
+  buildFieldImage();
+}
+
+// ----------------------------------------------------------------------- drawing parts
+
+function partDocs() {
+  return [...S.rig.parts].map((p, i) => [p, i]).sort((a, b) => (a[0].draw_order || 0) - (b[0].draw_order || 0) || a[1] - b[1]).map((x) => x[0]);
+}
+
+function outline(ctx, part, verts) {
+  ctx.beginPath();
+  for (const loop of part.boundary || []) {
+    loop.forEach((vi, k) => { const p = verts[vi]; if (k) ctx.lineTo(p[0], p[1]); else ctx.moveTo(p[0], p[1]); });
+    ctx.closePath();
+  }
+}
+
+const rgba = (c, extra = 1) => `rgba(${c[0] * 255},${c[1] * 255},${c[2] * 255},${c[3] * extra})`;
+
+function image(id) {
+  let im = S.images[id];
+  if (!im) {
+    im = new Image();
+    im.onload = () => { im.ready = true; drawPreview(); };
+    im.src = "/api/image/" + encodeURIComponent(id);
+    S.images[id] = im;
+  }
+  return im.ready ? im : null;
+}
+
+function layer(key, w, h) {
+  S.layers = S.layers || {};
+  let cv = S.layers[key];
+  if (!cv || cv.width !== w || cv.height !== h) { cv = document.createElement("canvas"); cv.width = w; cv.height = h; S.layers[key] = cv; }
+  return cv;
+}
+
+// Texture a mesh: per triangle, clip to it (grown by half a pixel so seams close) and draw the
+// image through the affine map that takes its texture coordinates to its vertices.
+function drawTexturedMesh(ctx, img, tris, uv, verts, grow) {
+  for (const [i, j, k] of tris) {
+    const [u0, v0] = uv[i], [u1, v1] = uv[j], [u2, v2] = uv[k];
+    const [x0, y0] = verts[i], [x1, y1] = verts[j], [x2, y2] = verts[k];
+    const du1 = u1 - u0, dv1 = v1 - v0, du2 = u2 - u0, dv2 = v2 - v0;
+    const det = du1 * dv2 - du2 * dv1;
+    if (!det) continue;
+    const dx1 = x1 - x0, dy1 = y1 - y0, dx2 = x2 - x0, dy2 = y2 - y0;
+    const a = (dx1 * dv2 - dx2 * dv1) / det, c = (dx2 * du1 - dx1 * du2) / det;
+    const b = (dy1 * dv2 - dy2 * dv1) / det, d = (dy2 * du1 - dy1 * du2) / det;
+    const e = x0 - a * u0 - c * v0, f = y0 - b * u0 - d * v0;
+    const cx = (x0 + x1 + x2) / 3, cy = (y0 + y1 + y2) / 3;
+    ctx.save();
+    ctx.beginPath();
+    for (const [x, y] of [[x0, y0], [x1, y1], [x2, y2]]) {
+      const dx = x - cx, dy = y - cy, l = Math.hypot(dx, dy) || 1;
+      ctx.lineTo(x + dx / l * grow, y + dy / l * grow);
+    }
+    ctx.closePath();
+    ctx.clip();
+    ctx.transform(a, b, c, d, e, f);
+    ctx.drawImage(img, 0, 0);
+    ctx.restore();
+  }
+}
+
+// Blend the poses' textures with the frame's texture weights: each pose is drawn on its own
+// layer, then the layers are summed ('lighter') with alpha = weight, which is exact for
+// premultiplied colours.
+function drawTextures(ctx, part, pf, scale) {
+  const W = ctx.canvas.width, H = ctx.canvas.height;
+  let acc = null;
+  S.poseIds.forEach((pid) => {
+    const w = pf.texture_weights[pid] || 0, tex = part.shapes[pid] && part.shapes[pid].texture;
+    if (w < 2e-3 || !tex) return;
+    const img = image(tex.image);
+    if (!img) return;
+    if (!acc) { acc = layer("acc", W, H); const a = acc.getContext("2d"); a.setTransform(1, 0, 0, 1, 0, 0); a.clearRect(0, 0, W, H); }
+    const L = layer("pose", W, H), lc = L.getContext("2d");
+    lc.setTransform(1, 0, 0, 1, 0, 0); lc.clearRect(0, 0, W, H);
+    lc.setTransform(scale, 0, 0, scale, 0, 0);
+    drawTexturedMesh(lc, img, part.triangles, tex.uv, pf.vertices, 0.5 / scale);
+    const ac = acc.getContext("2d");
+    ac.globalCompositeOperation = "lighter"; ac.globalAlpha = w;
+    ac.drawImage(L, 0, 0);
+    ac.globalCompositeOperation = "source-over"; ac.globalAlpha = 1;
+  });
+  if (acc) { ctx.save(); ctx.setTransform(1, 0, 0, 1, 0, 0); ctx.drawImage(acc, 0, 0); ctx.restore(); }
+}
+
+function drawParts(ctx, framesByPart, scale, withTextures) {
+  for (const part of partDocs()) {
+    const pf = framesByPart[part.id];
+    if (!pf) continue;
+    const st = pf.style;
+    ctx.save();
+    ctx.globalAlpha = st.opacity;
+    outline(ctx, part, pf.vertices);
+    if (st.fill) { ctx.fillStyle = rgba(st.fill); ctx.fill("evenodd"); }
+    if (withTextures) drawTextures(ctx, part, pf, scale);
+    if (st.stroke && st.stroke_width > 0) {
+      outline(ctx, part, pf.vertices);
+      ctx.strokeStyle = rgba(st.stroke); ctx.lineWidth = st.stroke_width; ctx.lineJoin = "round"; ctx.stroke();
+    }
+    ctx.restore();
+  }
+}
+
+function previewScale() {
+  const c = preview();
+  return Math.min(c.width / S.rig.canvas.width, c.height / S.rig.canvas.height);
+}
+
+function drawPreview() {
+  const c = preview(), ctx = c.getContext("2d");
+  ctx.setTransform(1, 0, 0, 1, 0, 0);
+  ctx.fillStyle = "#fff"; ctx.fillRect(0, 0, c.width, c.height);
+  if (!S.frame) return;
+  const scale = previewScale();
+  ctx.setTransform(scale, 0, 0, scale, 0, 0);
+  const byPart = {};
+  for (const p of S.frame.parts) byPart[p.id] = p;
+  drawParts(ctx, byPart, scale, true);
+  const [u, v] = S.frame.point;
+  $("point").textContent = `u ${u.toFixed(3)}  v ${v.toFixed(3)}  (${S.frame.mode}${S.frame.shear_limiting ? ", shear limited" : ""})`;
+  const ws = $("weights"); ws.textContent = "";
+  S.poseIds.forEach((pid, i) => {
+    const sp = document.createElement("span"), dot = document.createElement("i");
+    dot.style.background = `rgb(${S.colors[i].join(",")})`;
+    sp.append(dot, `${S.rig.poses[i].name || pid} ${S.frame.weights[pid].toFixed(3)}`);
+    ws.appendChild(sp);
+  });
+}
+
+// one request in flight; the newest wanted point wins (so the preview never lags behind)
+function requestFrame(point, t0) {
+  S.want = { point, t0: t0 === undefined ? performance.now() : t0 };
+  pump();
+}
+async function pump() {
+  if (S.inflight || !S.want) return;
+  const { point, t0 } = S.want; S.want = null; S.inflight = true;
+  try {
+    const q = `u=${point[0]}&v=${point[1]}&mode=${S.mode}&shear=${S.shear ? 1 : 0}`;
+    S.frame = await api("GET", "/api/frame?" + q);
+    drawPreview();
+    S.frameCount++;
+    S.latencies.push(performance.now() - t0);
+    if (S.latencies.length > 4096) S.latencies.shift();
+    drawSpace();
+  } catch (e) {
+    status("frame: " + e.message, true);
+  } finally {
+    S.inflight = false;
+    if (S.want) pump();
+  }
+}
+
+// ---------------------------------------------------------------------- pose-space view
+
+function buildThumbs() {
+  S.thumbs = {};
+  const size = 56, cw = S.rig.canvas.width, ch = S.rig.canvas.height, sc = size / Math.max(cw, ch);
+  for (const pose of S.rig.poses) {
+    const cv = document.createElement("canvas"); cv.width = size; cv.height = size;
+    const ctx = cv.getContext("2d");
+    ctx.fillStyle = "rgba(255,255,255,.85)"; ctx.fillRect(0, 0, size, size);
+    ctx.setTransform(sc, 0, 0, sc, (size - cw * sc) / 2, (size - ch * sc) / 2);
+    const byPart = {};
+    for (const part of S.rig.parts) {
+      const sh = part.shapes[pose.id];
+      if (sh) byPart[part.id] = { vertices: sh.vertices, style: styleOf(sh.style) };
+    }
+    drawParts(ctx, byPart, sc, false);
+    S.thumbs[pose.id] = cv;
+  }
+}
+function styleOf(st) {
+  st = st || {};
+  return { fill: st.fill === undefined ? [0, 0, 0, 1] : st.fill, stroke: st.stroke || null,
+           stroke_width: st.stroke_width === undefined ? 1 : st.stroke_width, opacity: st.opacity === undefined ? 1 : st.opacity };
+}
+
+function pathPoints(p) {
+  if (p.samples && p.samples.length) return p.samples.map((s) => [s[1], s[2]]);
+  return (p.keys || []).map((k) => k.point);
+}
+
+function drawSpace() {
+  const c = space(), dpr = window.devicePixelRatio || 1;
+  const w = c.clientWidth, h = c.clientHeight;
+  if (c.width !== Math.round(w * dpr) || c.height !== Math.round(h * dpr)) { c.width = Math.round(w * dpr); c.height = Math.round(h * dpr); }
+  const ctx = c.getContext("2d");
+  ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+  ctx.clearRect(0, 0, w, h);
+  const t = spaceTransform(), d = t.d;
+  if (S.fieldImage) {
+    ctx.imageSmoothingEnabled = true;
+    const [x0, y0] = toScreen(d.min[0], d.max[1]);
+    ctx.drawImage(S.fieldImage, x0, y0, (d.max[0] - d.min[0]) * t.s, (d.max[1] - d.min[1]) * t.s);
+  }
+  // paths
+  S.rig.paths.forEach((p, i) => {
+    const pts = pathPoints(p);
+    if (!pts.length) return;
+    ctx.beginPath();
+    pts.forEach((q, k) => { const [x, y] = toScreen(q[0], q[1]); if (k) ctx.lineTo(x, y); else ctx.moveTo(x, y); });
+    ctx.strokeStyle = i === S.selected ? "rgba(192,57,43,.95)" : "rgba(40,40,40,.45)";
+    ctx.lineWidth = i === S.selected ? 2.5 : 1.5;
+    ctx.stroke();
+    for (const k of p.keys || []) {
+      const [x, y] = toScreen(k.point[0], k.point[1]);
+      ctx.fillStyle = ctx.strokeStyle; ctx.fillRect(x - 2.5, y - 2.5, 5, 5);
+    }
+  });
+  if (S.recording && S.recording.samples.length) {
+    ctx.beginPath();
+    S.recording.samples.forEach((s, k) => { const [x, y] = toScreen(s[1], s[2]); if (k) ctx.lineTo(x, y); else ctx.moveTo(x, y); });
+    ctx.strokeStyle = "#c0392b"; ctx.lineWidth = 2; ctx.setLineDash([4, 3]); ctx.stroke(); ctx.setLineDash([]);
+  }
+  // poses: thumbnail, point, name
+  ctx.font = "12px system-ui, sans-serif"; ctx.textAlign = "center";
+  S.rig.poses.forEach((pose, i) => {
+    const [x, y] = toScreen(pose.position[0], pose.position[1]);
+    const th = S.thumbs[pose.id];
+    if (th) { ctx.drawImage(th, x - 28, y - 70); ctx.strokeStyle = "#0003"; ctx.strokeRect(x - 28, y - 70, 56, 56); }
+    ctx.beginPath(); ctx.arc(x, y, 7, 0, 2 * Math.PI);
+    ctx.fillStyle = `rgb(${S.colors[i].join(",")})`; ctx.fill();
+    ctx.lineWidth = 2; ctx.strokeStyle = "#222"; ctx.stroke();
+    ctx.fillStyle = "#111"; ctx.fillText(pose.name || pose.id, x, y + 20);
+  });
+  if (S.frame) {
+    const [x, y] = toScreen(S.frame.point[0], S.frame.point[1]);
+    ctx.beginPath(); ctx.arc(x, y, 4, 0, 2 * Math.PI); ctx.fillStyle = "#c0392b"; ctx.fill();
+  }
+}
+
+function poseAt(x, y) {
+  for (let i = S.rig.poses.length - 1; i >= 0; i--) {
+    const [px, py] = toScreen(...S.rig.poses[i].position);
+    if (Math.hypot(px - x, py - y) <= 9) return i;
+  }
+  return -1;
+}
+
+// ---------------------------------------------------------------------- pointer & keys
+
+function local(e) { const r = space().getBoundingClientRect(); return [e.clientX - r.left, e.clientY - r.top]; }
+
+function onPointerDown(e) {
+  const [x, y] = local(e);
+  const i = poseAt(x, y);
+  space().setPointerCapture(e.pointerId);
+  if (S.armed && !S.recording) { startRecording(e.timeStamp, toSpace(x, y)); return; }
+  if (i >= 0) S.drag = { index: i };
+}
+
+function onPointerMove(e) {
+  const [x, y] = local(e);
+  const p = toSpace(x, y);
+  S.pointer = p;
+  if (S.drag) {
+    S.rig.poses[S.drag.index].position = p;
+    drawSpace();
+    return;
+  }
+  if (S.recording) {
+    const events = e.getCoalescedEvents ? e.getCoalescedEvents() : [e];
+    for (const ev of events.length ? events : [e]) addSample(ev.timeStamp, toSpace(...local(ev)));
+  }
+  if (S.play.on) pause();
+  requestFrame(p, e.timeStamp);
+}
+
+async function onPointerUp(e) {
+  if (S.recording && S.recording.byPointer) { stopRecording(); return; }
+  if (!S.drag) return;
+  const pose = S.rig.poses[S.drag.index];
+  S.drag = null;
+  try {
+    await api("POST", "/api/poses", { positions: { [pose.id]: pose.position } });
+    await loadField();
+    setDirty(true);
+    status(`moved ${pose.name || pose.id}`);
+  } catch (err) {
+    status(err.message, true);
+    const doc = await api("GET", "/api/rig");
+    S.rig.poses = doc.poses;
+  }
+  drawSpace();
+  if (S.pointer) requestFrame(S.pointer);
+}
+
+function typing(e) { return e.target && (e.target.tagName === "INPUT" || e.target.tagName === "SELECT" || e.target.tagName === "TEXTAREA"); }
+
+function onKeyDown(e) {
+  if (typing(e)) return;
+  if (e.code === "Space") { e.preventDefault(); togglePlay(); }
+  else if ((e.key === "r" || e.key === "R") && !e.repeat && !S.recording) {
+    startRecording(e.timeStamp, S.pointer || (S.frame && S.frame.point) || [0, 0], false);
+  }
+}
+function onKeyUp(e) {
+  if ((e.key === "r" || e.key === "R") && S.recording && !S.recording.byPointer) stopRecording();
+}
+
+// -------------------------------------------------------------------------- recording
+
+function startRecording(ts, p, byPointer = true) {
+  pause();
+  S.recording = { t0: ts, samples: [], byPointer };
+  addSample(ts, p);
+  $("record").classList.add("recording");
+  status("recording…");
+}
+function addSample(ts, p) {
+  const r = S.recording, t = (ts - r.t0) / 1000, last = r.samples[r.samples.length - 1];
+  if (last && t <= last[0]) return;            // keep times strictly increasing
+  r.samples.push([t, p[0], p[1]]);
+}
+function uniqueId(base) {
+  const ids = new Set(S.rig.paths.map((p) => p.id));
+  let id = base.toLowerCase().replace(/[^a-z0-9_-]+/g, "-").replace(/^-+|-+$/g, "") || "take";
+  let k = 1, out = id;
+  while (ids.has(out)) out = `${id}-${++k}`;
+  return out;
+}
+function stopRecording() {
+  const r = S.recording;
+  S.recording = null; S.armed = false;
+  $("record").classList.remove("recording", "armed");
+  if (!r || r.samples.length < 2) { status("gesture too short: nothing recorded"); drawSpace(); return; }
+  const n = S.rig.paths.filter((p) => p.extras && p.extras.studio_take).length + 1;
+  const name = `Take ${n}`, s = r.samples, last = s[s.length - 1];
+  S.rig.paths.push({
+    id: uniqueId(name), name, fps: 24, loop: false, interpolation: "linear",
+    keys: [{ time: 0, point: [s[0][1], s[0][2]] }, { time: last[0], point: [last[1], last[2]] }],
+    samples: s, extras: { studio_take: true },
+  });
+  S.selected = S.rig.paths.length - 1;
+  setDirty(true);
+  refreshPaths();
+  status(`recorded ${name}: ${s.length} samples, ${last[0].toFixed(2)} s`);
+}
+
+// ------------------------------------------------------------------ paths and playback
+
+function current() { return S.rig.paths[S.selected] || null; }
+
+function duration(p) {
+  if (!p) return 0;
+  if (p.samples && p.samples.length) return p.samples[p.samples.length - 1][0] - p.samples[0][0];
+  const k = p.keys || [];
+  return k.length ? k[k.length - 1].time - k[0].time : 0;
+}
+
+function refreshPaths() {
+  const sel = $("paths"); sel.textContent = "";
+  S.rig.paths.forEach((p, i) => {
+    const o = document.createElement("option"); o.value = i; o.textContent = p.name || p.id; sel.appendChild(o);
+  });
+  if (S.selected >= S.rig.paths.length) S.selected = S.rig.paths.length - 1;
+  sel.value = S.selected;
+  const p = current();
+  $("path-name").value = p ? (p.name || p.id) : "";
+  $("path-fps").value = p ? (p.fps || 24) : "";
+  $("path-loop").checked = !!(p && p.loop);
+  $("scrub").max = Math.max(duration(p), 0.001);
+  $("path-info").textContent = p ? `${(p.keys || []).length} keys${p.samples ? `, ${p.samples.length} samples` : ""}, ${duration(p).toFixed(2)} s` : "no paths";
+  $("export-name").value = p ? `${p.id}${exportExt()}` : "";
+  S.play.times = null;
+  drawSpace();
+}
+
+function exportExt() {
+  const e = (S.info.exporters || []).find((x) => x.id === $("exporter").value);
+  return e && e.extensions && e.extensions.length ? e.extensions[0] : "";
+}
+
+// The path's timed points: recorded samples as they are; keys through the server's sampler
+// (the exporters' own evaluation), falling back to straight lines between keys.
+async function timeline(p) {
+  if (p.samples && p.samples.length) {
+    const t0 = p.samples[0][0];
+    return { times: p.samples.map((s) => s[0] - t0), points: p.samples.map((s) => [s[1], s[2]]) };
+  }
+  try {
+    const r = await api("POST", "/api/path/sample", { path: p, fps: 60 });
+    return { times: r.times, points: r.points };
+  } catch (e) {
+    const k = p.keys || [], t0 = k.length ? k[0].time : 0;
+    return { times: k.map((x) => x.time - t0), points: k.map((x) => x.point) };
+  }
+}
+
+function pointAt(tl, t) {
+  const ts = tl.times, ps = tl.points, n = ts.length;
+  if (!n) return null;
+  if (t <= ts[0]) return ps[0];
+  if (t >= ts[n - 1]) return ps[n - 1];
+  let lo = 0, hi = n - 1;
+  while (hi - lo > 1) { const m = (lo + hi) >> 1; if (ts[m] <= t) lo = m; else hi = m; }
+  const f = (t - ts[lo]) / (ts[hi] - ts[lo] || 1);
+  return [ps[lo][0] + f * (ps[hi][0] - ps[lo][0]), ps[lo][1] + f * (ps[hi][1] - ps[lo][1])];
+}
+
+async function ensureTimeline() {
+  const p = current();
+  if (!p) return null;
+  if (!S.play.times || S.play.pathIndex !== S.selected) {
+    const tl = await timeline(p);
+    S.play.times = tl.times; S.play.points = tl.points; S.play.pathIndex = S.selected;
+  }
+  return S.play;
+}
+
+async function seek(t) {
+  const tl = await ensureTimeline();
+  if (!tl) return;
+  S.play.t = t;
+  $("scrub").value = t; $("time").textContent = `${t.toFixed(2)} s`;
+  const p = pointAt(tl, t);
+  if (p) requestFrame(p);
+}
+
+async function togglePlay() { if (S.play.on) pause(); else await play(); }
+
+async function play() {
+  const p = current();
+  if (!p) { status("no path to play"); return; }
+  await ensureTimeline();
+  const dur = duration(p);
+  if (S.play.t >= dur) S.play.t = 0;
+  S.play.on = true; S.play.from = S.play.t; S.play.start = performance.now();
+  $("play").textContent = "❚❚ Pause";
+  const step = (now) => {
+    if (!S.play.on) return;
+    let t = S.play.from + (now - S.play.start) / 1000;
+    if (t > dur) {
+      if (p.loop && dur > 0) t %= dur;
+      else { seek(dur); pause(); return; }
+    }
+    seek(t);
+    requestAnimationFrame(step);
+  };
+  requestAnimationFrame(step);
+}
+function pause() { S.play.on = false; $("play").textContent = "▶ Play"; }
+
+async function simplify() {
+  const p = current();
+  if (!p || !p.samples) { status("simplify needs a recorded gesture", true); return; }
+  try {
+    const r = await api("POST", "/api/simplify", { samples: p.samples, tolerance: Number($("tolerance").value) });
+    p.samples = r.samples;
+    p.keys = r.keys;
+    if (!$("keep-samples").checked) delete p.samples;
+    setDirty(true); refreshPaths();
+    status(`simplified to ${r.keys.length} keys`);
+  } catch (e) { status(e.message, true); }
+}
+
+// ------------------------------------------------------------------------ save, export
+
+async function save(saveAs) {
+  const p = current();
+  if (p && p.samples && !$("keep-samples").checked) delete p.samples;
+  try {
+    const url = "/api/rig" + (saveAs ? "?save_as=" + encodeURIComponent(saveAs) : "");
+    const r = await api("PUT", url, JSON.stringify(S.rig));
+    showIssues(r.warnings);
+    setDirty(false);
+    $("file").textContent = r.saved;
+    status(`saved ${r.saved}` + (r.backup ? ` (previous kept as ${r.backup})` : ""));
+  } catch (e) {
+    showIssues(e.issues);
+    status("not saved: " + e.message, true);
+  }
+}
+
+async function exportPath() {
+  const p = current();
+  if (!p) { status("no path to export", true); return; }
+  try {
+    const r = await api("POST", "/api/export", { path: p, format: $("exporter").value, file: $("export-name").value,
+                                                  mode: S.mode, shear: S.shear });
+    status(`exported ${r.frames} frames to ${r.written.join(", ")}`);
+  } catch (e) { showIssues(e.issues); status("export failed: " + e.message, true); }
+}
+
+// ---------------------------------------------------------------------------- wiring
+
+function wire() {
+  const c = space();
+  c.addEventListener("pointerdown", onPointerDown);
+  c.addEventListener("pointermove", onPointerMove);
+  c.addEventListener("pointerup", onPointerUp);
+  c.addEventListener("pointercancel", onPointerUp);
+  window.addEventListener("keydown", onKeyDown);
+  window.addEventListener("keyup", onKeyUp);
+  window.addEventListener("resize", drawSpace);
+  window.addEventListener("beforeunload", (e) => { if (S.dirty) e.preventDefault(); });
+  $("mode").addEventListener("change", (e) => { S.mode = e.target.value; if (S.frame) requestFrame(S.frame.point); });
+  $("shear").addEventListener("change", (e) => { S.shear = e.target.checked; if (S.frame) requestFrame(S.frame.point); });
+  $("save").addEventListener("click", () => save(null));
+  $("saveas").addEventListener("click", () => save($("saveas-name").value.trim()));
+  $("record").addEventListener("click", () => { S.armed = !S.armed; $("record").classList.toggle("armed", S.armed); status(S.armed ? "press in the pose space and move to record" : ""); });
+  $("play").addEventListener("click", togglePlay);
+  $("scrub").addEventListener("input", (e) => { pause(); seek(Number(e.target.value)); });
+  $("paths").addEventListener("change", (e) => { pause(); S.selected = Number(e.target.value); S.play.t = 0; refreshPaths(); });
+  $("path-name").addEventListener("change", (e) => { const p = current(); if (p) { p.name = e.target.value; setDirty(true); refreshPaths(); } });
+  $("path-fps").addEventListener("change", (e) => { const p = current(); if (p) { p.fps = Number(e.target.value) || 24; setDirty(true); } });
+  $("path-loop").addEventListener("change", (e) => { const p = current(); if (p) { p.loop = e.target.checked; setDirty(true); } });
+  $("simplify").addEventListener("click", simplify);
+  $("delete-path").addEventListener("click", () => { if (S.selected >= 0) { S.rig.paths.splice(S.selected, 1); S.selected = Math.min(S.selected, S.rig.paths.length - 1); setDirty(true); refreshPaths(); } });
+  $("exporter").addEventListener("change", () => { const p = current(); if (p) $("export-name").value = p.id + exportExt(); });
+  $("export").addEventListener("click", exportPath);
+}
+
+async function start() {
+  try {
+    [S.info, S.rig] = await Promise.all([api("GET", "/api/info"), api("GET", "/api/rig")]);
+    S.rig.paths = S.rig.paths || [];
+    S.poseIds = S.rig.poses.map((p) => p.id);
+    S.colors = poseColors(S.poseIds.length);
+    S.shear = S.info.shear_limiting; $("shear").checked = S.shear;
+    $("file").textContent = S.info.file;
+    const ex = $("exporter");
+    for (const e of S.info.exporters) { const o = document.createElement("option"); o.value = e.id; o.textContent = e.name || e.id; ex.appendChild(o); }
+    // the preview keeps the rig canvas's aspect
+    const pv = preview(), k = Math.min(480 / S.rig.canvas.width, 420 / S.rig.canvas.height);
+    pv.width = Math.round(S.rig.canvas.width * k); pv.height = Math.round(S.rig.canvas.height * k);
+    S.selected = S.rig.paths.length ? 0 : -1;
+    buildThumbs();
+    wire();
+    await loadField();
+    refreshPaths();
+    const p0 = S.rig.poses[0].position;
+    requestFrame(p0);
+    status("ready");
+  } catch (e) {
+    status("could not open the rig: " + e.message, true);
+    throw e;
+  }
+}
+
+// for tests, benchmarks and other scripts
+window.studio = { state: S, toScreen, toSpace, previewScale, drawPreview, requestFrame, ready: null };
+window.studio.ready = new Promise((resolve, reject) => {
+  document.addEventListener("DOMContentLoaded", () => start().then(resolve, reject));
+});
