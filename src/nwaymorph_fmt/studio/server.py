@@ -266,7 +266,8 @@ class StudioServer(ThreadingHTTPServer):
 
     def start(self) -> "StudioServer":
         """Serve in a background thread (for tests and benchmarks); returns ``self``."""
-        self._thread = threading.Thread(target=self.serve_forever, name="nwaymorph-studio", daemon=True)
+        self._thread = threading.Thread(target=self.serve_forever, kwargs={"poll_interval": 0.05},
+                                        name="nwaymorph-studio", daemon=True)
         self._thread.start()
         return self
 

@@ -1,0 +1,127 @@
+"""The studio API (no HTTP): frames, weight field, validated saves with backups, pose moves."""
+
+import json
+
+import numpy as np
+import pytest
+
+import nwaymorph_fmt as nwm
+from nwaymorph_fmt.studio import ApiError
+
+from .conftest import standin_interpolator
+
+
+def test_frame_json_is_the_interpolated_frame(session):
+    out = session.frame({"u": "0.25", "v": "-0.1", "mode": "rigid", "shear": "1"})
+    ref = standin_interpolator(session.rig, "rigid", True).frame((0.25, -0.1))
+    assert out["point"] == [0.25, -0.1]
+    assert list(out["weights"]) == session.rig.pose_ids
+    np.testing.assert_array_equal(list(out["weights"].values()), ref.weights)
+    (part,) = out["parts"]
+    np.testing.assert_array_equal(part["vertices"], ref.parts["strip"].vertices)
+    assert part["style"]["fill"] == list(ref.parts["strip"].style.fill)
+    assert sum(part["texture_weights"].values()) == pytest.approx(1.0)
+    json.dumps(out, allow_nan=False)
+
+
+@pytest.mark.parametrize("query", [{"u": "1"}, {"u": "x", "v": "0"}, {"u": "nan", "v": "0"},
+                                   {"u": "0", "v": "inf"}, {"u": "0", "v": "0", "mode": "cubic"},
+                                   {"u": "0", "v": "0", "shear": "maybe"}])
+def test_bad_frame_queries_are_400(session, query):
+    with pytest.raises(ApiError) as exc:
+        session.frame(query)
+    assert exc.value.status == 400
+
+
+def test_interpolators_are_cached_per_mode_and_shear(session):
+    a, _ = session.interpolator("rigid", True)
+    assert session.interpolator("rigid", True)[0] is a
+    assert session.interpolator("linear", True)[0] is not a
+    assert session.interpolator("rigid", False)[0] is not a
+
+
+def test_weight_field_covers_the_domain_and_reproduces_poses(session):
+    f = session.weight_field({"n": "5"})
+    dom = session.rig.pose_space.resolved_domain(session.rig.positions)
+    assert f["domain"] == {"min": list(dom.min), "max": list(dom.max)}
+    w = np.array(f["weights"]).reshape(5, 5, 3)  # rows v, columns u
+    np.testing.assert_allclose(w.sum(-1), 1.0, atol=1e-4)
+    # domain (-2,-1)..(2,1): grid node (row 2, column 1) is u=-1, v=0, the pose "up"
+    assert w[2, 1, session.rig.pose_ids.index("up")] == pytest.approx(1.0)
+    with pytest.raises(ApiError):
+        session.weight_field({"n": "100000"})
+
+
+def test_put_rig_saves_atomically_with_backup(session, rig_file):
+    before = rig_file.read_bytes()
+    doc = session.rig_document()
+    doc["poses"][0]["name"] = "Renamed"
+    out = session.put_rig(json.dumps(doc).encode())
+    assert out["saved"] == "strip.json" and out["backup"] == "strip.json.bak"
+    assert (rig_file.parent / "strip.json.bak").read_bytes() == before
+    assert nwm.load(rig_file).poses[0].name == "Renamed"
+    assert nwm.validate(rig_file).ok
+    assert not session.dirty
+
+
+def test_invalid_rig_is_refused_with_the_validators_issues(session, rig_file):
+    before = rig_file.read_bytes()
+    doc = session.rig_document()
+    doc["paths"][0]["keys"][1]["time"] = 0.0  # same as key 0
+    with pytest.raises(ApiError) as exc:
+        session.put_rig(json.dumps(doc).encode())
+    assert exc.value.status == 422
+    codes = {i["code"] for i in exc.value.issues}
+    assert "PATH_KEYS_NOT_INCREASING" in codes
+    assert any(i["pointer"] == "/paths/0/keys/1/time" for i in exc.value.issues)
+    assert rig_file.read_bytes() == before
+    assert not (rig_file.parent / "strip.json.bak").exists()
+
+
+@pytest.mark.parametrize("body", [b"{", b"[1, 2", "\u00e9".encode("latin-1"), b'{"a": NaN}'])
+def test_broken_json_is_400_or_422_never_a_crash(session, body):
+    with pytest.raises(ApiError) as exc:
+        session.put_rig(body)
+    assert exc.value.status in (400, 422)
+
+
+def test_save_as_stays_in_the_folder(session, rig_file):
+    doc = json.dumps(session.rig_document()).encode()
+    out = session.put_rig(doc, save_as="copy.json")
+    assert out["saved"] == "copy.json" and out["backup"] is None
+    assert nwm.validate(rig_file.parent / "copy.json").ok
+    assert session.path == rig_file.parent / "copy.json"  # later saves go to the new name
+    for bad in ("../escape.json", "/tmp/abs.json", "sub/dir.json", ".hidden.json", "x.py", "a..json", ""):
+        with pytest.raises(ApiError) as exc:
+            session.put_rig(doc, save_as=bad)
+        assert exc.value.status == 400
+    assert not (rig_file.parent.parent / "escape.json").exists()
+
+
+def test_moving_poses_recomputes_weights_and_refuses_coincident(session, rig_file):
+    before = rig_file.read_bytes()
+    session.set_positions({"positions": {"up": [-1.5, 0.5]}})
+    assert session.rig.pose("up").position == (-1.5, 0.5)
+    assert session.frame({"u": "-1.5", "v": "0.5"})["weights"]["up"] == pytest.approx(1.0)
+    assert session.dirty and rig_file.read_bytes() == before  # nothing written until PUT
+    with pytest.raises(ApiError) as exc:
+        session.set_positions({"positions": {"down": [0.0, 0.0]}})
+    assert exc.value.status == 422
+    assert session.rig.pose("down").position == (1.0, 0.0)
+    for bad in ({"positions": {"nope": [0, 0]}}, {"positions": {"up": [0]}}, {"positions": {"up": ["a", 1]}}, [1]):
+        with pytest.raises(ApiError):
+            session.set_positions(bad)
+
+
+def test_simplify_cleans_and_keys(session):
+    out = session.simplify({"samples": [[5, 0, 0], [5.5, 0.5, 0], [5.5, 9, 9], [6, 1, 0]], "tolerance": 0.001})
+    assert out["samples"] == [[0, 0, 0], [0.5, 0.5, 0], [1, 1, 0]]
+    assert [k["time"] for k in out["keys"]] == [0, 1]
+    with pytest.raises(ApiError):
+        session.simplify({"samples": "x"})
+
+
+def test_images_resolve_only_inside_the_folder(session):
+    with pytest.raises(ApiError) as exc:
+        session.image("missing")
+    assert exc.value.status == 404
