@@ -21,10 +21,15 @@ from .model import (
     Correspondence, Deformation, Domain, Image, Part, Path, PathKey, Pose, PoseSource, PoseSpace,
     Rig, Shape, Style, Texture, rig_from_meshes,
 )
+from .solve.interpolator import Interpolator
+from .formats.export import export
+from .anim import Clip, bake
 
 __all__ = [
     "__version__", "load", "loads", "save", "dumps", "validate",
     "Correspondence", "Deformation", "Domain", "Image", "Part", "Path", "PathKey", "Pose",
     "PoseSource", "PoseSpace", "Rig", "Shape", "Style", "Texture", "rig_from_meshes",
     *_error_names,
+    "Interpolator",
+    "export", "Clip", "bake",
 ]
