@@ -1,19 +1,12 @@
-"""Studio fixtures: a copy of the strip example in a temporary folder, a running server, a browser.
-
-TEMPORARY: ``standin_interpolator`` is a Shepard-weighted linear blend used only until the real
-``nwaymorph_fmt.solve.Interpolator`` lands on main; it is never shipped in src.
-"""
+"""Studio fixtures: a copy of the strip example in a temporary folder, a running server, a browser."""
 
 from __future__ import annotations
 
 import shutil
 from pathlib import Path
 
-import numpy as np
 import pytest
 
-from nwaymorph_fmt.model.style import blend_styles
-from nwaymorph_fmt.solve.frame import Frame, PartFrame
 from nwaymorph_fmt.studio import StudioServer, StudioSession
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -21,36 +14,6 @@ STRIP = ROOT / "examples" / "strip" / "strip.json"
 CHROMIUM = "/usr/bin/chromium"
 CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
                  "--disable-component-update", "--disable-sync", "--no-first-run"]
-
-
-class StandinInterpolator:
-    """TEMPORARY stand-in: inverse-distance weights, linear vertex blend."""
-
-    def __init__(self, rig, mode="rigid", shear_limiting=True):
-        self.rig, self.mode, self.shear_limiting = rig, mode, shear_limiting
-        self.positions = rig.positions
-
-    def weight_array(self, points):
-        q = np.asarray(points, dtype=float).reshape(-1, 2)
-        d2 = ((q[:, None, :] - self.positions[None]) ** 2).sum(-1)
-        w = 1.0 / np.maximum(d2, 1e-300)
-        return w / w.sum(axis=1, keepdims=True)
-
-    def frame(self, point):
-        w = self.weight_array(point)[0]
-        parts = {}
-        for part in self.rig.parts:
-            shapes = [part.shapes[p] for p in self.rig.pose_ids]
-            verts = sum(wi * s.vertices for wi, s in zip(w, shapes))
-            parts[part.id] = PartFrame(verts, blend_styles([s.style for s in shapes], w), w.copy())
-        return Frame((float(point[0]), float(point[1])), w, parts)
-
-    def frames(self, points):
-        return [self.frame(p) for p in np.asarray(points, dtype=float).reshape(-1, 2)]
-
-
-def standin_interpolator(rig, mode, shear_limiting):
-    return StandinInterpolator(rig, mode, shear_limiting)
 
 
 @pytest.fixture
@@ -63,7 +26,7 @@ def rig_file(tmp_path):
 
 @pytest.fixture
 def session(rig_file):
-    return StudioSession(rig_file, interpolator_factory=standin_interpolator)
+    return StudioSession(rig_file)
 
 
 @pytest.fixture

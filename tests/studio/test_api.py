@@ -8,12 +8,11 @@ import pytest
 import nwaymorph_fmt as nwm
 from nwaymorph_fmt.studio import ApiError
 
-from .conftest import standin_interpolator
 
 
 def test_frame_json_is_the_interpolated_frame(session):
     out = session.frame({"u": "0.25", "v": "-0.1", "mode": "rigid", "shear": "1"})
-    ref = standin_interpolator(session.rig, "rigid", True).frame((0.25, -0.1))
+    ref = nwm.Interpolator(session.rig, mode="rigid", shear_limiting=True).frame((0.25, -0.1))
     assert out["point"] == [0.25, -0.1]
     assert list(out["weights"]) == session.rig.pose_ids
     np.testing.assert_array_equal(list(out["weights"].values()), ref.weights)

@@ -54,7 +54,7 @@ class ApiError(NwaymorphError):
 
 def default_interpolator(rig, mode, shear_limiting):
     """The real solver: ``nwaymorph_fmt.solve.Interpolator`` with the page's toggles."""
-    from ..solve import Interpolator
+    from ..solve.interpolator import Interpolator
 
     return Interpolator(rig, mode=mode, shear_limiting=shear_limiting)
 

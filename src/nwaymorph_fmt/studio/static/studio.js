@@ -649,9 +649,12 @@ async function start() {
     $("file").textContent = S.info.file;
     const ex = $("exporter");
     for (const e of S.info.exporters) { const o = document.createElement("option"); o.value = e.id; o.textContent = e.name || e.id; ex.appendChild(o); }
-    // the preview keeps the rig canvas's aspect
-    const pv = preview(), k = Math.min(480 / S.rig.canvas.width, 420 / S.rig.canvas.height);
-    pv.width = Math.round(S.rig.canvas.width * k); pv.height = Math.round(S.rig.canvas.height * k);
+    // the preview's pixels are the rig canvas's units (as `nwaymorph pose -o x.png`, up to 1024 px);
+    // CSS fits it into the panel with the same aspect
+    const cw = S.rig.canvas.width, ch = S.rig.canvas.height, pv = preview();
+    const k = Math.min(1, 1024 / Math.max(cw, ch)), fit = Math.min(480 / cw, 420 / ch);
+    pv.width = Math.round(cw * k); pv.height = Math.round(ch * k);
+    pv.style.width = `${Math.round(cw * fit)}px`; pv.style.height = `${Math.round(ch * fit)}px`;
     S.selected = S.rig.paths.length ? 0 : -1;
     buildThumbs();
     wire();

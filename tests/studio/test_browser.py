@@ -1,0 +1,204 @@
+"""The studio page in a real browser (Debian's chromium through Playwright).
+
+The preview is compared with ``nwaymorph pose`` (the project's renderer) at the same point; a
+recorded gesture is saved and checked with ``nwaymorph validate``; a page of another origin
+cannot write.
+"""
+
+import base64
+import io
+import json
+import threading
+from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
+
+import numpy as np
+import pytest
+from PIL import Image
+
+import nwaymorph_fmt as nwm
+from nwaymorph_fmt.cli import main
+
+
+def move_to(page, u, v, steps=1):
+    """Move the mouse to pose-space point (u, v) and wait for the frame it asks for."""
+    box = page.locator("#space").bounding_box()
+    x, y = page.evaluate("([u, v]) => window.studio.toScreen(u, v)", [u, v])
+    n = page.evaluate("() => window.studio.state.frameCount")
+    page.mouse.move(box["x"] + x, box["y"] + y, steps=steps)
+    page.wait_for_function("(n) => window.studio.state.frameCount > n && !window.studio.state.inflight"
+                           " && !window.studio.state.want", arg=n)
+
+
+def preview_pixels(page) -> np.ndarray:
+    url = page.evaluate("() => document.getElementById('preview').toDataURL('image/png')")
+    return np.asarray(Image.open(io.BytesIO(base64.b64decode(url.split(",", 1)[1]))).convert("RGBA"))
+
+
+def coverage(rgba_on_white) -> np.ndarray:
+    """Pixels that are not the white background."""
+    return np.abs(rgba_on_white[..., :3].astype(int) - 255).sum(-1) > 60
+
+
+def pose_png(rig_file, point, out):
+    assert main(["pose", str(rig_file), "--at", f"{point[0]!r},{point[1]!r}", "-o", str(out)]) == 0
+    im = np.asarray(Image.open(out).convert("RGBA")).astype(float)
+    a = im[..., 3:] / 255.0
+    return (im[..., :3] * a + 255 * (1 - a)).round().astype(np.uint8)  # composite on white like the page
+
+
+def iou(a, b):
+    return (a & b).sum() / max((a | b).sum(), 1)
+
+
+@pytest.mark.parametrize("pose_id", ["up", "down"])
+def test_preview_at_a_pose_point_matches_nwaymorph_pose(page, rig_file, tmp_path, pose_id):
+    rig = nwm.load(rig_file)
+    u, v = rig.pose(pose_id).position
+    move_to(page, u, v)
+    frame = page.evaluate("() => window.studio.state.frame")
+    point = tuple(frame["point"])
+    assert np.hypot(point[0] - u, point[1] - v) < 0.02  # within a pixel of the pose point
+    # weights the page got are the solver's, and reproduce the pose there
+    ref = nwm.Interpolator(rig).weights(point)
+    assert frame["weights"] == pytest.approx(ref, abs=1e-12)
+    assert frame["weights"][pose_id] > 0.97
+
+    shown = preview_pixels(page)
+    expected = pose_png(rig_file, point, tmp_path / "pose.png")
+    assert shown.shape[:2] == expected.shape[:2]
+    cover, truth = coverage(shown), coverage(expected)
+    assert iou(cover, truth) > 0.95
+    both = cover & truth
+    assert np.abs(shown[both][:, :3].astype(int) - expected[both].astype(int)).mean() < 12
+    # the comparison can fail: the other curl does not match
+    other = "down" if pose_id == "up" else "up"
+    wrong = coverage(pose_png(rig_file, rig.pose(other).position, tmp_path / "other.png"))
+    assert iou(cover, wrong) < 0.6
+
+
+def test_record_a_gesture_save_and_validate(page, rig_file):
+    page.click("#record")
+    move_to(page, 0.0, 0.0)
+    page.mouse.down()
+    route = [(-0.2, 0.1), (-0.5, 0.3), (-0.8, 0.2), (-0.6, -0.3), (0.3, -0.4), (0.8, 0.0)]
+    for u, v in route:
+        move_to(page, u, v, steps=3)
+        page.wait_for_timeout(20)
+    page.mouse.up()
+    take = page.evaluate("() => window.studio.state.rig.paths.at(-1)")
+    assert take["name"] == "Take 1" and len(take["samples"]) >= len(route)
+    page.fill("#path-name", "Wiggle")
+    page.press("#path-name", "Enter")
+    page.click("#save")
+    page.wait_for_function("() => document.getElementById('status').textContent.startsWith('saved')")
+    assert (rig_file.parent / "strip.json.bak").exists()
+
+    assert main(["validate", str(rig_file)]) == 0
+    saved = nwm.load(rig_file)
+    path = saved.paths[-1]
+    assert [p.id for p in saved.paths] == ["sweep", "take-1"] and path.name == "Wiggle"
+    t = path.samples[:, 0]
+    assert t[0] == 0 and np.all(np.diff(t) > 0)
+    assert 0.1 < t[-1] < 10  # real timing of the gesture
+    # it went where the pointer went (every route point is close to some sample)
+    for u, v in route:
+        assert np.hypot(path.samples[:, 1] - u, path.samples[:, 2] - v).min() < 0.02
+    assert [k.time for k in path.keys] == [0.0, pytest.approx(t[-1])]
+
+
+def test_r_key_records_then_simplify_play_and_pause(page):
+    move_to(page, -1.0, 0.0)
+    page.keyboard.down("r")
+    for u in np.linspace(-1.0, 1.0, 9)[1:]:
+        move_to(page, float(u), 0.3 * np.sin(3 * u))
+        page.wait_for_timeout(15)
+    page.keyboard.up("r")
+    take = page.evaluate("() => window.studio.state.rig.paths.at(-1)")
+    assert len(take["samples"]) >= 8
+    page.fill("#tolerance", "10")  # the whole gesture lies within 10 units of its chord
+    page.click("#simplify")
+    page.wait_for_function("() => document.getElementById('status').textContent.startsWith('simplified')")
+    take = page.evaluate("() => window.studio.state.rig.paths.at(-1)")
+    first, last = take["samples"][0], take["samples"][-1]
+    assert take["keys"] == [{"time": 0, "point": first[1:]}, {"time": last[0], "point": last[1:]}]
+    # Space plays the selected take from its start; the preview follows it; Space pauses
+    page.mouse.move(5, 5)  # leave the pose space so pointer moves do not interrupt
+    page.keyboard.press("Space")
+    page.wait_for_function("() => window.studio.state.play.on")
+    page.wait_for_timeout(150)
+    page.keyboard.press("Space")
+    play = page.evaluate("() => window.studio.state.play")
+    assert not play["on"] and play["t"] > 0.05
+    # scrubbing to the end shows the last sample's point
+    end = take["samples"][-1]
+    page.evaluate(f"() => {{ const s = document.getElementById('scrub'); s.value = {end[0]}; "
+                  "s.dispatchEvent(new Event('input')); }")
+    page.wait_for_function(f"() => Math.abs(window.studio.state.frame.point[0] - {end[1]}) < 1e-9")
+
+
+def test_drag_a_pose_recomputes_weights_and_saves(page, rig_file):
+    move_to(page, 1.0, 0.0)
+    page.mouse.down()
+    box = page.locator("#space").bounding_box()
+    x, y = page.evaluate("() => window.studio.toScreen(1.0, 0.5)")
+    page.mouse.move(box["x"] + x, box["y"] + y, steps=4)  # the drag moves the pose, not the preview
+    page.mouse.up()
+    page.wait_for_function("() => document.getElementById('status').textContent.startsWith('moved')")
+    pos = page.evaluate("() => window.studio.state.rig.poses[2].position")
+    assert pos == pytest.approx([1.0, 0.5], abs=0.02)
+    move_to(page, *pos)
+    assert page.evaluate("() => window.studio.state.frame.weights.down") == pytest.approx(1.0, abs=1e-9)
+    page.click("#save")
+    page.wait_for_function("() => document.getElementById('status').textContent.startsWith('saved')")
+    assert nwm.load(rig_file).pose("down").position == pytest.approx(tuple(pos))
+
+
+class _OtherOrigin(BaseHTTPRequestHandler):
+    def do_GET(self):  # noqa: N802
+        body = b"<!doctype html><title>elsewhere</title>"
+        self.send_response(200)
+        self.send_header("Content-Type", "text/html")
+        self.send_header("Content-Length", str(len(body)))
+        self.end_headers()
+        self.wfile.write(body)
+
+    def log_message(self, *args):
+        pass
+
+
+def test_a_page_of_another_origin_cannot_write(browser, server, session, rig_file):
+    lines = []
+    server.log = lines.append
+    other = ThreadingHTTPServer(("127.0.0.1", 0), _OtherOrigin)
+    threading.Thread(target=other.serve_forever, kwargs={"poll_interval": 0.05}, daemon=True).start()
+    before = rig_file.read_bytes()
+    ctx = browser.new_context()
+    try:
+        pg = ctx.new_page()
+        pg.goto(f"http://127.0.0.1:{other.server_address[1]}/")
+        out = pg.evaluate("""async (url) => {
+            const out = [];
+            const body = JSON.stringify({positions: {up: [-1.5, 0.5]}});
+            try {   // a "simple" request: no preflight, the browser sends it with Origin
+                const r = await fetch(url + "api/poses", {method: "POST", mode: "no-cors",
+                                      headers: {"Content-Type": "text/plain"}, body});
+                out.push("sent:" + r.type);
+            } catch (e) { out.push("blocked"); }
+            try {
+                const r = await fetch(url + "api/rig", {method: "PUT", headers: {"Content-Type": "application/json"},
+                                      body: JSON.stringify(%s)});
+                out.push(r.status);
+            } catch (e) { out.push("blocked"); }
+            return out;
+        }""" % json.dumps(session.rig_document()), server.url)
+    finally:
+        ctx.close()
+        other.shutdown()
+        other.server_close()
+    assert out[1] == "blocked"  # the preflight is not granted
+    assert rig_file.read_bytes() == before
+    assert session.rig.pose("up").position == (-1.0, 0.0)
+    # the simple POST reached the server, which refused it itself
+    posts = [ln for ln in lines if '"POST /api/poses' in ln]
+    assert posts and all('" 403 ' in ln for ln in posts)
+    assert not any('"PUT /api/rig' in ln and '" 200 ' in ln for ln in lines)
