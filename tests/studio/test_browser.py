@@ -67,9 +67,9 @@ def test_preview_at_a_pose_point_matches_nwaymorph_pose(page, rig_file, tmp_path
     expected = pose_png(rig_file, point, tmp_path / "pose.png")
     assert shown.shape[:2] == expected.shape[:2]
     cover, truth = coverage(shown), coverage(expected)
-    assert iou(cover, truth) > 0.95
+    assert iou(cover, truth) > 0.99  # measured 0.998-0.999 (anti-aliasing differs at the edge)
     both = cover & truth
-    assert np.abs(shown[both][:, :3].astype(int) - expected[both].astype(int)).mean() < 12
+    assert np.abs(shown[both][:, :3].astype(int) - expected[both].astype(int)).mean() < 3  # measured 0.3-0.4
     # the comparison can fail: the other curl does not match
     other = "down" if pose_id == "up" else "up"
     wrong = coverage(pose_png(rig_file, rig.pose(other).position, tmp_path / "other.png"))
@@ -202,3 +202,31 @@ def test_a_page_of_another_origin_cannot_write(browser, server, session, rig_fil
     posts = [ln for ln in lines if '"POST /api/poses' in ln]
     assert posts and all('" 403 ' in ln for ln in posts)
     assert not any('"PUT /api/rig' in ln and '" 200 ' in ln for ln in lines)
+
+
+@pytest.mark.parametrize("point", [(-1.0, 0.0), (-0.5, 0.0), (0.3, 0.4)])
+def test_textured_preview_matches_nwaymorph_pose(browser, tmp_path, point):
+    from nwaymorph_fmt.studio import StudioServer, StudioSession
+
+    from .rigs import textured_strip
+
+    rig_file = textured_strip(tmp_path)
+    srv = StudioServer(StudioSession(rig_file)).start()
+    ctx = browser.new_context(viewport={"width": 1280, "height": 900})
+    try:
+        page = ctx.new_page()
+        page.goto(srv.url)
+        page.evaluate("() => window.studio.ready")
+        move_to(page, *point)
+        page.wait_for_function("() => Object.values(window.studio.state.images).every((im) => im.ready)")
+        page.evaluate("() => window.studio.drawPreview()")
+        at = tuple(page.evaluate("() => window.studio.state.frame.point"))
+        shown = preview_pixels(page)
+    finally:
+        ctx.close()
+        srv.stop()
+    expected = pose_png(rig_file, at, tmp_path / "pose.png")
+    cover, truth = coverage(shown), coverage(expected)
+    assert iou(cover, truth) > 0.99  # measured 0.998-0.999
+    both = cover & truth
+    assert np.abs(shown[both][:, :3].astype(int) - expected[both].astype(int)).mean() < 4  # measured 0.7-1.3

@@ -144,7 +144,7 @@ function image(id) {
   let im = S.images[id];
   if (!im) {
     im = new Image();
-    im.onload = () => { im.ready = true; drawPreview(); };
+    im.onload = () => { im.ready = true; buildThumbs(); drawSpace(); drawPreview(); };
     im.src = "/api/image/" + encodeURIComponent(id);
     S.images[id] = im;
   }
@@ -186,40 +186,59 @@ function drawTexturedMesh(ctx, img, tris, uv, verts, grow) {
   }
 }
 
-// Blend the poses' textures with the frame's texture weights: each pose is drawn on its own
-// layer, then the layers are summed ('lighter') with alpha = weight, which is exact for
-// premultiplied colours.
-function drawTextures(ctx, part, pf, scale) {
-  const W = ctx.canvas.width, H = ctx.canvas.height;
-  let acc = null;
+// Blend the poses' textures with the frame's texture weights, like the renderer: weights below
+// 0 count as 0 and are renormalised over the poses that have a texture; each pose is drawn on
+// its own layer, the layers are summed ('lighter', exact for premultiplied colours) with
+// alpha = weight, and the sum is clipped to the part's outline.
+function textured(part) { return Object.values(part.shapes).some((sh) => sh && sh.texture); }
+
+function drawTextures(ctx, part, pf) {
+  const W = ctx.canvas.width, H = ctx.canvas.height, m = ctx.getTransform();
+  const passes = [];
+  let total = 0;
   S.poseIds.forEach((pid) => {
-    const w = pf.texture_weights[pid] || 0, tex = part.shapes[pid] && part.shapes[pid].texture;
-    if (w < 2e-3 || !tex) return;
+    const tex = part.shapes[pid] && part.shapes[pid].texture;
+    const w = Math.max(0, pf.texture_weights[pid] || 0);
+    if (tex) { passes.push([tex, w]); total += w; }
+  });
+  if (total <= 0) return;
+  const acc = layer("acc", W, H), ac = acc.getContext("2d");
+  ac.setTransform(1, 0, 0, 1, 0, 0); ac.clearRect(0, 0, W, H);
+  let drawn = 0;
+  for (const [tex, w] of passes) {
+    if (w / total < 1e-3) continue;
     const img = image(tex.image);
-    if (!img) return;
-    if (!acc) { acc = layer("acc", W, H); const a = acc.getContext("2d"); a.setTransform(1, 0, 0, 1, 0, 0); a.clearRect(0, 0, W, H); }
+    if (!img) continue;
+    const asset = (S.rig.images || []).find((a) => a.id === tex.image);
+    const sx = img.naturalWidth / asset.width, sy = img.naturalHeight / asset.height;
+    const uv = sx === 1 && sy === 1 ? tex.uv : tex.uv.map(([u, v]) => [u * sx, v * sy]);
     const L = layer("pose", W, H), lc = L.getContext("2d");
     lc.setTransform(1, 0, 0, 1, 0, 0); lc.clearRect(0, 0, W, H);
-    lc.setTransform(scale, 0, 0, scale, 0, 0);
-    drawTexturedMesh(lc, img, part.triangles, tex.uv, pf.vertices, 0.5 / scale);
-    const ac = acc.getContext("2d");
-    ac.globalCompositeOperation = "lighter"; ac.globalAlpha = w;
+    lc.setTransform(m);
+    drawTexturedMesh(lc, img, part.triangles, uv, pf.vertices, 0.75 / Math.hypot(m.a, m.b));
+    ac.globalCompositeOperation = "lighter"; ac.globalAlpha = w / total;
     ac.drawImage(L, 0, 0);
     ac.globalCompositeOperation = "source-over"; ac.globalAlpha = 1;
-  });
-  if (acc) { ctx.save(); ctx.setTransform(1, 0, 0, 1, 0, 0); ctx.drawImage(acc, 0, 0); ctx.restore(); }
+    drawn++;
+  }
+  if (!drawn) return;
+  ctx.save();
+  outline(ctx, part, pf.vertices);
+  ctx.clip("evenodd");
+  ctx.setTransform(1, 0, 0, 1, 0, 0);
+  ctx.drawImage(acc, 0, 0);
+  ctx.restore();
 }
 
-function drawParts(ctx, framesByPart, scale, withTextures) {
+function drawParts(ctx, framesByPart, withTextures) {
   for (const part of partDocs()) {
     const pf = framesByPart[part.id];
     if (!pf) continue;
     const st = pf.style;
     ctx.save();
     ctx.globalAlpha = st.opacity;
-    outline(ctx, part, pf.vertices);
-    if (st.fill) { ctx.fillStyle = rgba(st.fill); ctx.fill("evenodd"); }
-    if (withTextures) drawTextures(ctx, part, pf, scale);
+    if (withTextures && textured(part)) drawTextures(ctx, part, pf);
+    else if (st.fill) { outline(ctx, part, pf.vertices); ctx.fillStyle = rgba(st.fill); ctx.fill("evenodd"); }
     if (st.stroke && st.stroke_width > 0) {
       outline(ctx, part, pf.vertices);
       ctx.strokeStyle = rgba(st.stroke); ctx.lineWidth = st.stroke_width; ctx.lineJoin = "round"; ctx.stroke();
@@ -242,7 +261,7 @@ function drawPreview() {
   ctx.setTransform(scale, 0, 0, scale, 0, 0);
   const byPart = {};
   for (const p of S.frame.parts) byPart[p.id] = p;
-  drawParts(ctx, byPart, scale, true);
+  drawParts(ctx, byPart, true);
   const [u, v] = S.frame.point;
   $("point").textContent = `u ${u.toFixed(3)}  v ${v.toFixed(3)}  (${S.frame.mode}${S.frame.shear_limiting ? ", shear limited" : ""})`;
   const ws = $("weights"); ws.textContent = "";
@@ -291,9 +310,9 @@ function buildThumbs() {
     const byPart = {};
     for (const part of S.rig.parts) {
       const sh = part.shapes[pose.id];
-      if (sh) byPart[part.id] = { vertices: sh.vertices, style: styleOf(sh.style) };
+      if (sh) byPart[part.id] = { vertices: sh.vertices, style: styleOf(sh.style), texture_weights: { [pose.id]: 1 } };
     }
-    drawParts(ctx, byPart, sc, false);
+    drawParts(ctx, byPart, true);
     S.thumbs[pose.id] = cv;
   }
 }
