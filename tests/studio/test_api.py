@@ -124,3 +124,52 @@ def test_images_resolve_only_inside_the_folder(session):
     with pytest.raises(ApiError) as exc:
         session.image("missing")
     assert exc.value.status == 404
+
+
+def test_path_sampling_is_the_exporters(session):
+    from nwaymorph_fmt.anim import sample_path
+
+    out = session.sample_path({"path": "sweep", "fps": 30})
+    times, points = sample_path(session.rig.path("sweep"), 30)
+    np.testing.assert_array_equal(out["times"], times)
+    np.testing.assert_array_equal(out["points"], points)
+    take = {"id": "take-1", "keys": [{"time": 0, "point": [0, 0]}, {"time": 1, "point": [1, 0]}],
+            "samples": [[0, 0, 0], [0.5, 0.9, 0.1], [1, 1, 0]]}
+    out = session.sample_path({"path": take, "fps": 4})
+    assert out["times"] == pytest.approx([0, 0.25, 0.5, 0.75, 1.0][:len(out["times"])])
+    assert out["points"][2] == pytest.approx([0.9, 0.1])  # recorded samples win over keys
+    bad = dict(take, samples=[[0, 0, 0], [-1, 1, 1]])
+    with pytest.raises(ApiError) as exc:
+        session.sample_path({"path": bad})
+    assert exc.value.status == 422
+    assert exc.value.issues[0]["code"] == "PATH_SAMPLES_NOT_INCREASING"
+    with pytest.raises(ApiError) as exc:
+        session.sample_path({"path": "nope"})
+    assert exc.value.status == 404
+
+
+def test_export_writes_through_the_exporter_plugin_inside_the_folder(session, rig_file):
+    out = session.export({"path": "sweep", "format": "lottie", "file": "sweep.json"})
+    doc = json.loads((rig_file.parent / "sweep.json").read_text())
+    assert out["written"] == ["sweep.json"] and out["frames"] == 72  # 3 s at 24 fps
+    assert doc["fr"] == 24 and doc["op"] - doc["ip"] == 72 and doc["layers"]
+    # an unsaved take exports too, without touching the rig file
+    before = rig_file.read_bytes()
+    take = {"id": "take-1", "fps": 10, "keys": [{"time": 0, "point": [0, 0]}, {"time": 0.5, "point": [-1, 0]}]}
+    out = session.export({"path": take, "format": "svg", "file": "take.svg"})  # 0..0.5 s, ends included
+    assert out["frames"] == 6 and (rig_file.parent / "take.svg").read_text().lstrip().startswith("<")
+    assert rig_file.read_bytes() == before
+    for body in ({"path": "sweep", "format": "lottie", "file": "../x.json"},
+                 {"path": "sweep", "format": "lottie", "file": "/tmp/x.json"},
+                 {"path": "sweep", "format": "nope", "file": "x.json"},
+                 {"path": "sweep", "file": "x.json"}):
+        with pytest.raises(ApiError) as exc:
+            session.export(body)
+        assert exc.value.status == 400
+    assert not (rig_file.parent.parent / "x.json").exists()
+
+
+def test_info_lists_the_exporters(session):
+    info = session.info()
+    assert info["file"] == "strip.json" and info["modes"] == ["rigid", "linear"]
+    assert {"lottie", "svg", "spritesheet"} <= {e["id"] for e in info["exporters"]}

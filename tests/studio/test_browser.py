@@ -230,3 +230,12 @@ def test_textured_preview_matches_nwaymorph_pose(browser, tmp_path, point):
     assert iou(cover, truth) > 0.99  # measured 0.998-0.999
     both = cover & truth
     assert np.abs(shown[both][:, :3].astype(int) - expected[both].astype(int)).mean() < 4  # measured 0.7-1.3
+
+
+def test_export_a_path_from_the_page(page, rig_file):
+    page.select_option("#exporter", "svg")
+    assert page.input_value("#export-name") == "sweep.svg"
+    page.click("#export")
+    page.wait_for_function("() => document.getElementById('status').textContent.startsWith('exported')")
+    assert "72 frames" in page.inner_text("#status")
+    assert (rig_file.parent / "sweep.svg").read_text().lstrip().startswith("<")
