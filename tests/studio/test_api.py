@@ -173,3 +173,14 @@ def test_info_lists_the_exporters(session):
     info = session.info()
     assert info["file"] == "strip.json" and info["modes"] == ["rigid", "linear"]
     assert {"lottie", "svg", "spritesheet"} <= {e["id"] for e in info["exporters"]}
+
+
+def test_frame_precision_rounds_vertices_only(session):
+    exact = session.frame({"u": "0.3", "v": "0.2"})
+    rounded = session.frame({"u": "0.3", "v": "0.2", "precision": "3"})
+    np.testing.assert_allclose(rounded["parts"][0]["vertices"], exact["parts"][0]["vertices"], rtol=0, atol=5e-4)
+    assert rounded["weights"] == exact["weights"]
+    assert all(round(x, 3) == x for row in rounded["parts"][0]["vertices"] for x in row)
+    for bad in ("-1", "18", "2.5", "x"):
+        with pytest.raises(ApiError):
+            session.frame({"u": "0", "v": "0", "precision": bad})

@@ -69,7 +69,7 @@ def style_to_json(style) -> dict:
             "stroke_width": float(style.stroke_width), "opacity": float(style.opacity)}
 
 
-def frame_to_json(frame, pose_ids, *, mode, shear_limiting) -> dict:
+def frame_to_json(frame, pose_ids, *, mode, shear_limiting, precision=None) -> dict:
     """A :class:`~nwaymorph_fmt.solve.frame.Frame` as ``GET /api/frame`` returns it.
 
     Parameters
@@ -79,6 +79,8 @@ def frame_to_json(frame, pose_ids, *, mode, shear_limiting) -> dict:
         Rig pose order (the order of ``frame.weights`` and ``texture_weights``).
     mode : str
     shear_limiting : bool
+    precision : int, optional
+        Round vertex coordinates to this many decimals (smaller, faster JSON); default exact.
 
     Returns
     -------
@@ -89,9 +91,10 @@ def frame_to_json(frame, pose_ids, *, mode, shear_limiting) -> dict:
     """
     parts = []
     for part_id, pf in frame.parts.items():
+        verts = np.asarray(pf.vertices, dtype=np.float64)
         parts.append({
             "id": part_id,
-            "vertices": np.asarray(pf.vertices, dtype=np.float64).tolist(),
+            "vertices": (verts if precision is None else np.round(verts, precision)).tolist(),
             "style": style_to_json(pf.style),
             "texture_weights": dict(zip(pose_ids, np.asarray(pf.texture_weights, dtype=float).tolist())),
         })
@@ -195,16 +198,22 @@ class StudioSession:
             return self._interpolators[key], shear
 
     def frame(self, query) -> dict:
-        """``GET /api/frame?u=U&v=V[&mode=rigid|linear][&shear=1|0]``."""
+        """``GET /api/frame?u=U&v=V[&mode=rigid|linear][&shear=1|0][&precision=D]``."""
         if "u" not in query or "v" not in query:
             raise ApiError(400, "u and v are required", code="BAD_PARAMETER")
         u, v = _finite(query["u"], "u"), _finite(query["v"], "v")
+        precision = None
+        if "precision" in query:
+            precision = _finite(query["precision"], "precision")
+            if precision != int(precision) or not 0 <= precision <= 17:
+                raise ApiError(400, "precision must be a whole number of decimals, 0 to 17", code="BAD_PARAMETER")
+            precision = int(precision)
         mode = query.get("mode", "rigid")
         shear = _flag(query["shear"], "shear") if "shear" in query else None
         interp, shear = self.interpolator(mode, shear)
         with self._lock:
             pose_ids = self.rig.pose_ids
-        return frame_to_json(interp.frame((u, v)), pose_ids, mode=mode, shear_limiting=shear)
+        return frame_to_json(interp.frame((u, v)), pose_ids, mode=mode, shear_limiting=shear, precision=precision)
 
     def weight_field(self, query) -> dict:
         """``GET /api/field?n=N``: raw weights on an N x N grid over the pose-space domain."""

@@ -80,6 +80,7 @@ def check_request_origin(headers, port: int, *, write: bool) -> str | None:
 class _Handler(BaseHTTPRequestHandler):
     server: StudioServer
     protocol_version = "HTTP/1.1"  # keep-alive: one connection for a stream of frame requests
+    disable_nagle_algorithm = True  # headers and body are separate writes: no 40 ms Nagle/delayed-ACK stall
     timeout = 30  # seconds of idle socket before the thread gives up (slow clients)
     server_version = "nwaymorph-studio"
     sys_version = ""

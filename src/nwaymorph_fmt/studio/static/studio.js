@@ -7,7 +7,7 @@ const S = {
   rig: null, info: null, poseIds: [], colors: [], field: null, fieldImage: null,
   mode: "rigid", shear: true, frame: null, images: {}, thumbs: {},
   selected: -1, dirty: false,
-  want: null, inflight: false, frameCount: 0, latencies: [], pending: null,
+  want: null, inflight: false, frameCount: 0, latencies: [], painted: [],
   drag: null, armed: false, recording: null, pointer: null,
   play: { on: false, t: 0, start: 0, from: 0, times: null, points: null, pathIndex: -1 },
 };
@@ -282,12 +282,14 @@ async function pump() {
   if (S.inflight || !S.want) return;
   const { point, t0 } = S.want; S.want = null; S.inflight = true;
   try {
-    const q = `u=${point[0]}&v=${point[1]}&mode=${S.mode}&shear=${S.shear ? 1 : 0}`;
+    // 1/1000 of a canvas unit is far below a pixel and halves the JSON to encode and parse
+    const q = `u=${point[0]}&v=${point[1]}&mode=${S.mode}&shear=${S.shear ? 1 : 0}&precision=3`;
     S.frame = await api("GET", "/api/frame?" + q);
     drawPreview();
     S.frameCount++;
-    S.latencies.push(performance.now() - t0);
-    if (S.latencies.length > 4096) S.latencies.shift();
+    S.latencies.push(performance.now() - t0);          // pointer event -> frame drawn
+    requestAnimationFrame(() => S.painted.push(performance.now() - t0));  // -> the frame that shows it
+    if (S.latencies.length > 4096) { S.latencies.shift(); S.painted.shift(); }
     drawSpace();
   } catch (e) {
     status("frame: " + e.message, true);
@@ -409,6 +411,17 @@ function onPointerMove(e) {
     const events = e.getCoalescedEvents ? e.getCoalescedEvents() : [e];
     for (const ev of events.length ? events : [e]) addSample(ev.timeStamp, toSpace(...local(ev)));
   }
+  if (S.play.on) pause();
+  if (!RAW) requestFrame(p, e.timeStamp);
+}
+
+// pointerrawupdate is dispatched as soon as the input arrives; pointermove waits for the next
+// animation frame while the page animates, which would add up to a frame of latency
+const RAW = "onpointerrawupdate" in window;
+function onPointerRaw(e) {
+  if (S.drag) return;
+  const p = toSpace(...local(e));
+  S.pointer = p;
   if (S.play.on) pause();
   requestFrame(p, e.timeStamp);
 }
@@ -635,6 +648,7 @@ function wire() {
   const c = space();
   c.addEventListener("pointerdown", onPointerDown);
   c.addEventListener("pointermove", onPointerMove);
+  if (RAW) c.addEventListener("pointerrawupdate", onPointerRaw);
   c.addEventListener("pointerup", onPointerUp);
   c.addEventListener("pointercancel", onPointerUp);
   window.addEventListener("keydown", onKeyDown);
