@@ -184,3 +184,21 @@ def test_frame_precision_rounds_vertices_only(session):
     for bad in ("-1", "18", "2.5", "x"):
         with pytest.raises(ApiError):
             session.frame({"u": "0", "v": "0", "precision": bad})
+
+
+def test_a_rig_inside_an_svg_is_saved_back_into_the_drawing(tmp_path):
+    from nwaymorph_fmt.studio import StudioSession
+
+    from .conftest import STRIP
+
+    svg = tmp_path / "strip.svg"
+    nwm.save(nwm.load(STRIP), svg)
+    session = StudioSession(svg)
+    doc = session.rig_document()
+    doc["paths"][0]["name"] = "Sweep again"
+    out = session.put_rig(json.dumps(doc).encode())
+    assert out == {"saved": "strip.svg", "backup": "strip.svg.bak", "warnings": []}
+    text = svg.read_text()
+    assert text.lstrip().startswith("<") and 'id="nwaymorph-part-strip"' in text  # the drawing is kept
+    assert nwm.load(svg).paths[0].name == "Sweep again"
+    assert nwm.validate(tmp_path / "strip.svg.bak").ok

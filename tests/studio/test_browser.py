@@ -239,3 +239,23 @@ def test_export_a_path_from_the_page(page, rig_file):
     page.wait_for_function("() => document.getElementById('status').textContent.startsWith('exported')")
     assert "72 frames" in page.inner_text("#status")
     assert (rig_file.parent / "sweep.svg").read_text().lstrip().startswith("<")
+
+
+def test_mode_and_shear_toggles_reach_the_solver(page, rig_file):
+    rig = nwm.load(rig_file)
+    move_to(page, -0.5, 0.3)
+    point = tuple(page.evaluate("() => window.studio.state.frame.point"))
+    for mode, shear in (("linear", True), ("linear", False), ("rigid", False)):
+        n = page.evaluate("() => window.studio.state.frameCount")
+        if page.evaluate("() => document.getElementById('mode').value") != mode:
+            page.select_option("#mode", mode)
+        else:
+            page.click("#shear")
+        page.wait_for_function("(n) => window.studio.state.frameCount > n && !window.studio.state.want", arg=n)
+        frame = page.evaluate("() => window.studio.state.frame")
+        assert (frame["mode"], frame["shear_limiting"]) == (mode, shear)
+        ref = nwm.Interpolator(rig, mode=mode, shear_limiting=shear).frame(point).parts["strip"].vertices
+        np.testing.assert_allclose(frame["parts"][0]["vertices"], ref, rtol=0, atol=6e-4)  # 3 decimals
+    rigid = nwm.Interpolator(rig, mode="rigid").frame(point).parts["strip"].vertices
+    linear = nwm.Interpolator(rig, mode="linear").frame(point).parts["strip"].vertices
+    assert np.abs(rigid - linear).max() > 5  # the toggle makes a visible difference

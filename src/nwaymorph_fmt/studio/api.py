@@ -211,9 +211,10 @@ class StudioSession:
         mode = query.get("mode", "rigid")
         shear = _flag(query["shear"], "shear") if "shear" in query else None
         interp, shear = self.interpolator(mode, shear)
-        with self._lock:
+        with self._lock:  # one solve at a time: the factorisations are not promised thread-safe
             pose_ids = self.rig.pose_ids
-        return frame_to_json(interp.frame((u, v)), pose_ids, mode=mode, shear_limiting=shear, precision=precision)
+            frame = interp.frame((u, v))
+        return frame_to_json(frame, pose_ids, mode=mode, shear_limiting=shear, precision=precision)
 
     def weight_field(self, query) -> dict:
         """``GET /api/field?n=N``: raw weights on an N x N grid over the pose-space domain."""
@@ -224,10 +225,10 @@ class StudioSession:
         with self._lock:
             dom = self.rig.pose_space.resolved_domain(self.rig.positions)
             pose_ids = self.rig.pose_ids
-        us = np.linspace(dom.min[0], dom.max[0], n)
-        vs = np.linspace(dom.min[1], dom.max[1], n)
-        grid = np.stack(np.meshgrid(us, vs), axis=-1).reshape(-1, 2)  # row-major: v rows, u columns
-        w = np.asarray(interp.weight_array(grid), dtype=np.float64).reshape(n * n, len(pose_ids))
+            us = np.linspace(dom.min[0], dom.max[0], n)
+            vs = np.linspace(dom.min[1], dom.max[1], n)
+            grid = np.stack(np.meshgrid(us, vs), axis=-1).reshape(-1, 2)  # row-major: v rows, u columns
+            w = np.asarray(interp.weight_array(grid), dtype=np.float64).reshape(n * n, len(pose_ids))
         return {"n": n, "domain": {"min": list(dom.min), "max": list(dom.max)}, "poses": pose_ids,
                 "weights": np.round(w, 5).ravel().tolist()}
 
