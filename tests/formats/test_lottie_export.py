@@ -24,7 +24,14 @@ from nwaymorph_fmt.formats.lottie_export import (
     lottie_document,
 )
 
-from .lottie_svg_clips import solved, texture_images, textured_clip, vector_clip
+from .lottie_svg_clips import (
+    shared_clip,
+    shared_reference,
+    solved,
+    texture_images,
+    textured_clip,
+    vector_clip,
+)
 from .lottie_svg_players import lottie_frames
 from .lottie_svg_reference import compare, reference_frame, winding_coverage
 
@@ -49,15 +56,12 @@ def assert_valid(doc):
     assert not errors, str(jsonschema.exceptions.best_match(errors))
 
 
-@lru_cache(maxsize=None)
 def _clip(kind):
-    return {"vector": vector_clip, "textured": textured_clip}[kind]()
+    return shared_clip(kind)
 
 
-@lru_cache(maxsize=None)
 def _reference(kind, f):
-    tex = {f"tex{i}": im for i, im in enumerate(texture_images())}
-    return reference_frame(_clip(kind), f, SIZE, ss=3, textures=tex)
+    return shared_reference(kind, f)
 
 
 @lru_cache(maxsize=None)
@@ -118,6 +122,18 @@ def _interior_alpha(clip, data, frames, player):
     return out
 
 
+@pytest.mark.parametrize("kind", ["vector", "textured"])
+@pytest.mark.parametrize("player", PLAYERS)
+def test_players_match_project_renderer(kind, player):
+    from nwaymorph_fmt.render import render_frame
+
+    clip = _clip(kind)
+    frames = [0, len(clip.frames) // 2, len(clip.frames) - 1]
+    for f, img in zip(frames, lottie_frames(_exported(kind), frames, SIZE, player=player)):
+        mad, off = compare(img, render_frame(clip.rig, clip.frames[f], size=SIZE))
+        assert mad < MAD and off < OFF, (player, f, mad, off)
+
+
 @pytest.mark.parametrize("player", PLAYERS)
 def test_textured_part_has_no_seams(player):
     # rlottie draws opaque images at alpha 253 even away from any edge, ThorVG at 255; shared
@@ -154,9 +170,13 @@ def test_exact_export_has_one_path_keyframe_per_frame_at_the_frame_vertices():
     doc = json.loads(_exported("vector"))
     outer = _path_keyframes(doc, "square")[0]["k"]
     loop = clip.rig.part("square").boundary[0]
-    assert [k["t"] for k in outer] == list(range(len(clip.frames)))
-    for k, frame in zip(outer, clip.frames):
+    # the clip loops: a closing key at op repeats frame 0, so in-betweens move towards it
+    assert [k["t"] for k in outer] == list(range(len(clip.frames) + 1)) and doc["op"] == len(clip.frames)
+    for k, frame in zip(outer, clip.frames + clip.frames[:1]):
         np.testing.assert_allclose(k["s"][0]["v"], frame.parts["square"].vertices[loop], atol=5e-4)
+    textured = json.loads(_exported("textured"))  # does not loop: no closing key
+    image = next(x for x in textured["layers"] if x["ty"] == 2)
+    assert image["ks"]["o"]["k"][-1]["t"] == len(_clip("textured").frames) - 1
 
 
 def _interpolate_keys(keys, t):
@@ -214,7 +234,7 @@ def test_frame_sequence_mode_plays_the_rendered_frames(monkeypatch):
 
     def fake_render(rig, frame, size):
         i = clip.frames.index(frame)
-        pre = reference_frame(clip, i, size, ss=2)
+        pre = shared_reference("vector", i)
         a = pre[..., 3:]
         rgba = np.concatenate([np.where(a > 0, pre[..., :3] / np.maximum(a, 1e-9), 0), a], axis=-1)
         rendered[i] = np.round(255 * rgba).astype(np.uint8)
@@ -229,6 +249,18 @@ def test_frame_sequence_mode_plays_the_rendered_frames(monkeypatch):
         for f, img in zip(frames, lottie_frames(data, frames, SIZE, player=player)):
             mad, off = compare(img, rendered[f])
             assert mad < 1.5 and off < 0.005, (player, f, mad, off)
+
+
+def test_frame_sequence_with_the_project_renderer():
+    from nwaymorph_fmt.render import render_frame
+
+    clip = _clip("textured")
+    data = encode_lottie(lottie_document(clip, {"mode": "frames"})[0])
+    f = len(clip.frames) - 1
+    for player in PLAYERS:
+        mad, off = compare(lottie_frames(data, [f], SIZE, player=player)[0],
+                           render_frame(clip.rig, clip.frames[f], size=SIZE))
+        assert mad < 1.5 and off < 0.005, (player, mad, off)
 
 
 def test_deterministic_bytes_and_atomic_write(tmp_path):
@@ -319,3 +351,47 @@ def test_solver_frames_export_and_play(make):
     for player in PLAYERS:
         mad, off = compare(lottie_frames(encode_lottie(doc), [f], SIZE, player=player)[0], ref)
         assert mad < MAD and off < OFF, (player, mad, off)
+
+
+def test_single_frame_and_fractional_times():
+    clip = vector_clip()
+    one = type(clip)(clip.rig, "still", clip.fps, False, clip.times[:1], clip.points[:1], clip.frames[:1])
+    doc, keys = lottie_document(one)
+    assert_valid(doc)
+    assert keys == 0 and doc["op"] == 1
+    # a recorded gesture: frames at uneven times become fractional keyframe times
+    uneven = type(clip)(clip.rig, "gesture", 10.0, False, np.cumsum(np.r_[0, np.linspace(0.05, 0.15, 11)]),
+                        clip.points, clip.frames)
+    doc, _ = lottie_document(uneven)
+    assert_valid(doc)
+    times = [k["t"] for k in _path_keyframes(doc, "square")[0]["k"]]
+    np.testing.assert_allclose(times, (uneven.times - uneven.times[0]) * 10.0, atol=1e-9)
+    assert any(not float(t).is_integer() for t in times)
+
+
+def test_pose_without_texture_drops_out_of_the_blend():
+    clip = textured_clip()
+    clip.rig.parts[0].shapes["b"].texture = None
+    doc, _ = lottie_document(clip)
+    assert_valid(doc)
+    images = [x for x in doc["layers"] if x["ty"] == 2]
+    assert {x["refId"] for x in images} == {doc["assets"][0]["id"]} and len(doc["assets"]) == 1
+    assert all(x["ks"]["o"] == {"a": 0, "k": 100.0} for x in images)  # the one texture, fully
+
+
+@pytest.mark.parametrize("size, scale", [((300, 150), None), (None, 0.5)])
+def test_size_and_scale_place_the_canvas_like_the_renderer(size, scale):
+    from nwaymorph_fmt.render import render_frame
+
+    clip = _clip("textured")
+    doc, _ = lottie_document(clip, {"size": size, "scale": scale})
+    assert_valid(doc)
+    assert doc["layers"][0]["ty"] == 0 and doc["assets"][-1]["id"] == "canvas"  # a precomp
+    f = len(clip.frames) - 1
+    ref = render_frame(clip.rig, clip.frames[f], size=size, scale=scale)
+    assert (doc["w"], doc["h"]) == (ref.shape[1], ref.shape[0])
+    for player in PLAYERS:
+        mad, off = compare(lottie_frames(encode_lottie(doc), [f], (doc["w"], doc["h"]), player=player)[0], ref)
+        assert mad < MAD and off < OFF, (player, mad, off)
+    with pytest.raises(ExportError):
+        LottieOptions(scale=0)
