@@ -145,6 +145,21 @@ def test_unexpected_errors_are_500_not_a_crash(rig_file):
         srv.stop()
 
 
+def test_solver_errors_are_422_with_their_code(rig_file):
+    from nwaymorph_fmt.errors import DegenerateGeometryError
+
+    def refusing(rig, mode, shear):
+        raise DegenerateGeometryError("triangle 3 collapses", pointer="/parts/0/shapes/up")
+
+    srv = StudioServer(StudioSession(rig_file, interpolator_factory=refusing)).start()
+    try:
+        status, out, _ = request(srv, "GET", "/api/frame?u=0&v=0")
+        assert status == 422 and out["error"]["pointer"] == "/parts/0/shapes/up"
+        assert "collapses" in out["error"]["message"]
+    finally:
+        srv.stop()
+
+
 def test_unknown_routes_are_404_json(server):
     status, out, _ = request(server, "GET", "/api/nothing")
     assert status == 404 and json.dumps(out)

@@ -25,6 +25,7 @@ from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from importlib import resources
 from urllib.parse import parse_qsl, urlsplit
 
+from ..errors import NwaymorphError
 from .api import ApiError, StudioSession
 
 __all__ = ["StudioServer", "HOST", "DEFAULT_MAX_BODY", "static_files", "check_request_origin"]
@@ -156,6 +157,8 @@ class _Handler(BaseHTTPRequestHandler):
                 self._route_read(url.path, query)
         except ApiError as err:
             self._json(err.status, err.as_json())
+        except NwaymorphError as err:  # the solver or a plugin refused this rig or request
+            self._json(422, {"error": {"code": err.code, "message": str(err), "pointer": err.pointer or ""}})
         except (BrokenPipeError, ConnectionResetError):
             self.close_connection = True
         except Exception as exc:  # noqa: BLE001 - the server answers, it never dies
