@@ -6,10 +6,13 @@ import subprocess
 import sys
 import urllib.request
 
+import pytest
+
 from nwaymorph_fmt.cli import main
 
 
-def test_studio_serves_the_rig_and_stops_on_ctrl_c(rig_file):
+@pytest.mark.parametrize("stop", [signal.SIGINT, signal.SIGTERM])
+def test_studio_serves_the_rig_and_stops_on_ctrl_c_or_term(rig_file, stop):
     proc = subprocess.Popen([sys.executable, "-m", "nwaymorph_fmt", "studio", str(rig_file), "--no-browser"],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
@@ -21,7 +24,7 @@ def test_studio_serves_the_rig_and_stops_on_ctrl_c(rig_file):
         with urllib.request.urlopen(url, timeout=10) as res:
             assert b"studio.js" in res.read()
     finally:
-        proc.send_signal(signal.SIGINT)
+        proc.send_signal(stop)
         out, err = proc.communicate(timeout=10)
     assert proc.returncode == 0, err
     assert "Traceback" not in err

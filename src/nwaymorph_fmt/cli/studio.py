@@ -1,12 +1,13 @@
 """Open a rig in the browser: explore its pose space, record gesture paths, save, export.
 
 Starts a local server on 127.0.0.1 (only this machine can reach it), prints its URL and opens
-a browser unless --no-browser is given. Ctrl+C stops it. The rig file is written only when
+a browser unless --no-browser is given. Ctrl+C (or SIGTERM) stops it. The rig file is written only when
 the page saves (after validation; the previous file is kept as FILE.bak).
 """
 
 from __future__ import annotations
 
+import signal
 import sys
 import webbrowser
 
@@ -35,10 +36,16 @@ def run(args) -> int:
     print(f"nwaymorph studio: {session.path.name} at {server.url} (Ctrl+C stops)", flush=True)
     if not args.no_browser:
         webbrowser.open(server.url)
+    previous = signal.signal(signal.SIGTERM, _stop)  # `kill PID` stops it as cleanly as Ctrl+C
     try:
         server.serve_forever()
     except KeyboardInterrupt:
         pass
     finally:
+        signal.signal(signal.SIGTERM, previous)
         server.server_close()
     return 0
+
+
+def _stop(signum, frame):
+    raise KeyboardInterrupt
