@@ -17,6 +17,7 @@ from .errors import __all__ as _error_names
 from .io import load, loads, save
 from .io import dumps_rig as dumps
 from .validate import validate
+from .mapping import build_rig
 from .model import (
     Correspondence, Deformation, Domain, Image, Part, Path, PathKey, Pose, PoseSource, PoseSpace,
     Rig, Shape, Style, Texture, rig_from_meshes,
@@ -27,6 +28,7 @@ from .anim import Clip, bake
 
 __all__ = [
     "__version__", "load", "loads", "save", "dumps", "validate",
+    "build_rig",
     "Correspondence", "Deformation", "Domain", "Image", "Part", "Path", "PathKey", "Pose",
     "PoseSource", "PoseSpace", "Rig", "Shape", "Style", "Texture", "rig_from_meshes",
     *_error_names,
