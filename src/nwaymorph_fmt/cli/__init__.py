@@ -26,6 +26,7 @@ COMMANDS = {
     "deform": "deform",
     "export": "export",
     "plugins": "plugins",
+    "studio": "studio",
 }
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
