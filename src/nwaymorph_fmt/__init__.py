@@ -18,6 +18,7 @@ from .io import load, loads, save
 from .io import dumps_rig as dumps
 from .validate import validate
 from .mapping import build_rig
+from .mapping.deformed_pose import add_deformed_pose
 from .model import (
     Correspondence, Deformation, Domain, Image, Part, Path, PathKey, Pose, PoseSource, PoseSpace,
     Rig, Shape, Style, Texture, rig_from_meshes,
@@ -28,7 +29,7 @@ from .anim import Clip, bake
 
 __all__ = [
     "__version__", "load", "loads", "save", "dumps", "validate",
-    "build_rig",
+    "build_rig", "add_deformed_pose",
     "Correspondence", "Deformation", "Domain", "Image", "Part", "Path", "PathKey", "Pose",
     "PoseSource", "PoseSpace", "Rig", "Shape", "Style", "Texture", "rig_from_meshes",
     *_error_names,

@@ -107,50 +107,16 @@ def read_handles(path, part_ids) -> dict[str, tuple[dict[int, tuple[float, float
 
 def run(args) -> int:
     from .. import load, save
-    from ..errors import MappingError, NwaymorphError
-    from ..mapping.arap import ArapDeformer
-    from ..model import Deformation, Pose, Shape
-    from ..solve.weights import sanitize_positions
+    from ..errors import NwaymorphError
+    from ..mapping.deformed_pose import add_deformed_pose
 
     rig = load(args.rig)
-    if args.base not in rig.pose_ids:
-        raise MappingError(f"the rig has no pose {args.base!r} (poses: {', '.join(rig.pose_ids)})", source=args.rig,
-                           pointer="/poses")
-    if args.new_pose in rig.pose_ids:
-        raise MappingError(f"the rig already has a pose {args.new_pose!r}", source=args.rig, pointer="/poses")
     handles = read_handles(args.handles, [p.id for p in rig.parts])
     try:
-        sanitize_positions(np.concatenate([rig.positions, [args.at]]))
+        add_deformed_pose(rig, args.base, {pid: h for pid, (h, _) in handles.items()}, args.new_pose, args.at,
+                          name=args.name or "", source=args.handles)
     except NwaymorphError as err:
-        raise NwaymorphError(f"--at {args.at[0]:g},{args.at[1]:g}: {err.message}", source=args.rig,
-                             pointer=err.pointer) from None
-    for part in rig.parts:
-        base = part.shapes[args.base]
-        shape = Shape(base.vertices.copy(), style=copy.deepcopy(base.style), texture=copy.deepcopy(base.texture),
-                      source=base.source)
-        if part.id in handles:
-            h, pointer = handles[part.id]
-            n = len(base.vertices)
-            bad = [v for v in h if v >= n]
-            if bad:
-                raise MappingError(f"part {part.id!r} has {n} vertices; handle vertex {bad[0]} does not exist",
-                                   source=args.handles, pointer=pointer)
-            try:
-                idx = sorted(h)
-                shape.vertices = ArapDeformer(base.vertices, part.triangles, idx)([h[i] for i in idx])
-            except NwaymorphError as err:
-                raise err.located(source=args.handles, pointer=pointer) from None
-            part.correspondence.deformations[args.new_pose] = Deformation(base=args.base, handles=dict(h))
-        part.shapes[args.new_pose] = shape
-    rig.poses.append(Pose(id=args.new_pose, name=args.name or "", position=args.at))
-    # the new pose must be usable: check it interpolates (inverted triangles, ...) before writing
-    from ..solve.interpolator import Interpolator
-
-    try:
-        Interpolator(rig)
-    except NwaymorphError as err:
-        raise NwaymorphError(f"the deformed pose cannot be interpolated: {err.message}", source=args.handles,
-                             pointer=err.pointer) from None
+        raise err.located(source=args.rig) from None
     save(rig, args.output)
     moved = ", ".join(f"{pid}: {len(h)} handles" for pid, (h, _) in handles.items())
     print(f"wrote {args.output}: pose {args.new_pose!r} at {args.at[0]:g},{args.at[1]:g} from {args.base!r} ({moved})")
