@@ -26,6 +26,7 @@ COMMANDS = {
     "deform": "deform",
     "export": "export",
     "plugins": "plugins",
+    "studio": "studio",
     "inkscape": "inkscape",
 }
 
