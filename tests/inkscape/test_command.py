@@ -17,6 +17,21 @@ def test_the_dialog_option_wins(tmp_path):
     assert nwc.find_command(nwaymorph_bin(), here=str(tmp_path)) == [nwaymorph_bin()]
 
 
+def test_the_option_may_be_a_command_line():
+    assert nwc.find_command(f"{sys.executable} -m nwaymorph_fmt") == [sys.executable, "-m", "nwaymorph_fmt"]
+
+
+def test_a_file_that_is_not_a_program_is_named(tmp_path):
+    (tmp_path / "nwaymorph").write_text("not a program")
+    with pytest.raises(inkex.AbortExtension, match="is not an executable program"):
+        nwc.find_command(str(tmp_path / "nwaymorph"))
+
+
+def test_unbalanced_quotes_are_one_line():
+    with pytest.raises(inkex.AbortExtension, match="No closing quotation"):
+        nwc.find_command('"/opt/nwaymorph')
+
+
 def test_the_install_record_comes_next(tmp_path, monkeypatch):
     (tmp_path / nwc.CONFIG_FILE).write_text(json.dumps({"command": [sys.executable, "-m", "nwaymorph_fmt"]}))
     monkeypatch.setenv("PATH", str(tmp_path))  # nothing on PATH

@@ -82,8 +82,15 @@ def find_command(option="", here=None):
         No command found, or the one given in the dialog does not exist.
     """
     option = (option or "").strip()
-    if option:
-        words = shlex.split(option) if not os.path.isfile(option) else [option]
+    if option and os.path.isfile(option):
+        if not os.access(option, os.X_OK):
+            raise inkex.AbortExtension(f"nwaymorph command {option!r} is not an executable program")
+        return [os.path.abspath(option)]
+    if option:  # a command line such as "/opt/py/bin/python -m nwaymorph_fmt"
+        try:
+            words = shlex.split(option, posix=os.name != "nt")
+        except ValueError as err:
+            raise inkex.AbortExtension(f"nwaymorph command {option!r}: {err}") from None
         found = shutil.which(words[0]) if words else None
         if found is None:
             raise inkex.AbortExtension(f"nwaymorph command {option!r} not found: fix 'nwaymorph command' "
