@@ -187,6 +187,15 @@ def test_parts_matched_by_document_order_without_keys():
     assert [p.id for p in drawing.poses[1].parts] == ["a1", "b1"]
 
 
+def test_our_own_helper_layers_are_not_poses():
+    body = '<rect id="a{k}" width="5" height="{h}"/>'
+    doc = layers(body.format(k=1, h=5), body.format(k=2, h=6), '<path d="M0,0 L5,0 L0,5 Z M1,1 L2,1 L1,2 Z"/>')
+    doc = doc.replace(b'id="layer2"', b'id="layer2" nwaymorph:role="triangulation"')
+    drawing = read_svg(doc)
+    assert [p.name for p in drawing.poses] == ["L0", "L1"]
+    assert any("triangulation layer 'L2' skipped" in n for n in drawing.notes)
+
+
 def test_several_files_one_pose_each():
     drawing = import_drawings([DATA / "poses" / "stand.svg", DATA / "poses" / "kneel.svg"])
     assert drawing.pose_ids == ["stand", "kneel"]

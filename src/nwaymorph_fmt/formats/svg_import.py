@@ -601,6 +601,10 @@ def read_svg(source, options: SvgImportOptions | None = None, *, finish: bool = 
         if hidden:
             ctx.notes.append(f"{name}: hidden layer {label!r} skipped")
             continue
+        role = el.get(f"{_NWM}role")
+        if role is not None:  # our own helper layers: mesh preview, pose preview, pose-space map
+            ctx.notes.append(f"{name}: {role} layer {label!r} skipped")
+            continue
         poses.append(_pose(ctx, el, matrix, label, el.get("id") or label, stem))
     stray = [c for c in root if layers and _holds_shapes_outside_layers(c)]
     if stray:
