@@ -80,7 +80,7 @@ def test_several_images_give_several_poses():
     ("opaque.png", DrawingImportError, "NO_ALPHA", ["no alpha"]),
     ("empty.png", DrawingImportError, "EMPTY_IMAGE", ["half opaque"]),
     ("truncated.png", DrawingImportError, "CORRUPT_IMAGE", ["truncated"]),
-    ("bomb.png", LimitError, "LIMIT_EXCEEDED", ["decompression bomb"]),
+    ("bomb.png", LimitError, "IMAGE_TOO_LARGE", ["decompression bomb"]),
     ("make_images.py", DrawingImportError, "NOT_IMAGE", ["not an image"]),
 ])
 def test_bad_images_give_located_errors(name, error, code, words):

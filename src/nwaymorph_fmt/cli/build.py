@@ -41,6 +41,14 @@ def add_args(parser):
                         help="refine the mesh to triangles of at most this area (default: no refinement)")
     parser.add_argument("--embed", action="store_true",
                         help="write the rig into a copy of the (first) input SVG; RIG must end in .svg")
+    limits = parser.add_argument_group("input limits (see SECURITY.md)")
+    limits.add_argument("--max-bytes", type=int, metavar="N", help="largest input file in bytes "
+                        "(default: 64 MiB for SVG, 128 MiB for images)")
+    limits.add_argument("--max-vertices", type=int, metavar="N",
+                        help="most outline points in one SVG after flattening (default: 250000)")
+    limits.add_argument("--max-elements", type=int, metavar="N",
+                        help="most SVG elements visited, clones counted each use (default: 20000)")
+    limits.add_argument("--max-pixels", type=int, metavar="N", help="largest image, width x height (default: 32 Mi)")
 
 
 def _min_angle_degrees(vertices, triangles):
@@ -82,6 +90,10 @@ def _check_args(args):
         raise DrawingImportError(f"--tolerance must be > 0, not {args.tolerance}", code="BAD_OPTION")
     if args.max_area is not None and not args.max_area > 0:
         raise DrawingImportError(f"--max-area must be > 0, not {args.max_area}", code="BAD_OPTION")
+    for flag in ("max_bytes", "max_vertices", "max_elements", "max_pixels"):
+        value = getattr(args, flag, None)
+        if value is not None and value <= 0:
+            raise DrawingImportError(f"--{flag.replace('_', '-')} must be > 0, not {value}", code="BAD_OPTION")
     svgs = [Path(p) for p in args.inputs if Path(p).suffix.lower() == ".svg"]
     if args.embed:
         if out.suffix.lower() != ".svg":
@@ -121,7 +133,8 @@ def run(args) -> int:
 
     start = time.perf_counter()
     out, embed_source = _check_args(args)
-    drawing = import_drawings(args.inputs, tolerance=args.tolerance * IMPORT_TOLERANCE_FRACTION)
+    limits = {k: getattr(args, k, None) for k in ("max_bytes", "max_vertices", "max_elements", "max_pixels")}
+    drawing = import_drawings(args.inputs, tolerance=args.tolerance * IMPORT_TOLERANCE_FRACTION, limits=limits)
     for note in drawing.notes:
         print(f"nwaymorph build: note: {note}", file=sys.stderr)
     options = {"tolerance": args.tolerance}

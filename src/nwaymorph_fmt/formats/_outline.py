@@ -42,6 +42,11 @@ def bezier_pieces(control_points, tolerance: float) -> int:
     int
         At least 1.
 
+    Raises
+    ------
+    ValueError
+        If a control point is not finite.
+
     References
     ----------
     G.-J. Wang, "The subdivision method for finding the intersection between two Bézier curves
@@ -53,6 +58,8 @@ def bezier_pieces(control_points, tolerance: float) -> int:
         return 1
     second = p[2:] - 2.0 * p[1:-1] + p[:-2]
     m = float(np.max(np.hypot(second[:, 0], second[:, 1])))
+    if not math.isfinite(m):
+        raise ValueError("Bézier control points must be finite")
     return max(1, math.ceil(math.sqrt(degree * (degree - 1) * m / (8.0 * tolerance))))
 
 
@@ -66,10 +73,19 @@ def arc_pieces(radius: float, sweep: float, tolerance: float) -> int:
     -------
     int
         At least 1.
+
+    Raises
+    ------
+    ValueError
+        If ``radius`` or ``sweep`` is not finite.
     """
+    if not (math.isfinite(radius) and math.isfinite(sweep)):
+        raise ValueError(f"arc radius {radius} and sweep {sweep} must be finite")
     if radius <= tolerance:
         return max(1, math.ceil(abs(sweep) / (math.pi / 2)))
-    step = 2.0 * math.acos(1.0 - tolerance / radius)
+    ratio = tolerance / radius
+    # acos(1 - x) rounds to 0 for x below the float spacing near 1; sqrt(2 x) is its limit there
+    step = 2.0 * (math.acos(1.0 - ratio) if ratio > 1e-8 else math.sqrt(2.0 * ratio))
     return max(1, math.ceil(abs(sweep) / step))
 
 
@@ -90,11 +106,16 @@ def clean_loop(points, eps: float) -> np.ndarray:
     p = np.asarray(points, dtype=np.float64).reshape(-1, 2)
     if len(p) == 0:
         return p
-    keep = [0]
-    for i in range(1, len(p)):
-        if np.hypot(*(p[i] - p[keep[-1]])) > eps:
-            keep.append(i)
-    q = p[keep]
+    step = np.hypot(*np.diff(p, axis=0).T)
+    if np.all(step > eps):  # the usual case, and linear time for huge outlines
+        q = p
+    else:
+        keep, (kx, ky) = [0], p[0]
+        for i, (x, y) in enumerate(p[1:].tolist(), start=1):
+            if math.hypot(x - kx, y - ky) > eps:
+                keep.append(i)
+                kx, ky = x, y
+        q = p[keep]
     while len(q) > 1 and np.hypot(*(q[-1] - q[0])) <= eps:
         q = q[:-1]
     return q
@@ -153,41 +174,96 @@ def _on_segment(a, b, c):
             & (np.minimum(a[:, 1], b[:, 1]) <= c[:, 1]) & (c[:, 1] <= np.maximum(a[:, 1], b[:, 1])))
 
 
-def first_crossing(loops):
-    """The first pair of edges of ``loops`` that cross or touch, or ``None`` if all are simple.
+# projection axes tried by first_crossing: a family of long parallel edges (a zigzag) overlaps on
+# one axis but not on the one across it
+_AXES = np.array([[1.0, 0.0], [0.0, 1.0], [1.0, 1.0], [1.0, -1.0]])
+_CHUNK_PAIRS = 1 << 21  # candidate pairs tested per batch: bounds memory at a few tens of MB
+MAX_PAIRS = 50_000_000
+
+
+def _candidates(a, b):
+    """Sweep order and per-segment overlap counts along the projection axis with fewest pairs."""
+    best = None
+    for axis in _AXES:
+        pa, pb = a @ axis, b @ axis
+        lo, hi = np.minimum(pa, pb), np.maximum(pa, pb)
+        order = np.argsort(lo, kind="stable")
+        stop = np.searchsorted(lo[order], hi[order], side="right")
+        counts = np.maximum(stop - (np.arange(len(a)) + 1), 0)
+        total = int(counts.sum())
+        if best is None or total < best[0]:
+            best = (total, order, counts)
+        if total <= 4 * len(a):  # already linear: no need to look further
+            break
+    return best
+
+
+def first_crossing(loops, max_pairs: int = MAX_PAIRS):
+    """A pair of edges of ``loops`` that cross or touch, or ``None`` if all are simple.
 
     Edges that share a vertex along a loop are not compared (they always touch there). Candidate
-    pairs come from a sweep over x-intervals, so typical outlines cost about ``n log n``.
+    pairs come from a sweep over the edges' intervals projected on the axis (x, y or a diagonal)
+    that gives the fewest, tested in batches, so typical outlines cost about ``n log n`` and
+    memory stays bounded whatever the input.
 
     Parameters
     ----------
     loops : list of (n_k, 2) array_like
         Closed polygons (outer outline and holes) that together must be non-intersecting.
+    max_pairs : int
+        Most candidate edge pairs tested (bounds the time on adversarial outlines).
 
     Returns
     -------
     tuple or None
         ``((loop_i, edge_i), (loop_j, edge_j), point)`` where edge ``e`` of a loop runs from
-        vertex ``e`` to ``e + 1`` and ``point`` is an (approximate) common point.
+        vertex ``e`` to ``e + 1`` and ``point`` is an (approximate) common point; of the
+        crossings in the first batch that has any, the one with the lowest edge index.
+
+    Raises
+    ------
+    LimitError
+        ``OUTLINE_TOO_COMPLEX`` when more than ``max_pairs`` edge pairs would need testing.
     """
     a, b, loop_of, index_in, sizes = _segments(loops)
     n = len(a)
     if n < 3:
         return None
-    xmin, xmax = np.minimum(a[:, 0], b[:, 0]), np.maximum(a[:, 0], b[:, 0])
-    order = np.argsort(xmin, kind="stable")
-    sorted_min = xmin[order]
-    stop = np.searchsorted(sorted_min, xmax[order], side="right")
+    total, order, counts = _candidates(a, b)
+    if total > max_pairs:
+        from ..errors import LimitError
+
+        raise LimitError(f"outline of {n} edges is too tangled to check for self-intersection "
+                         f"({total} candidate edge pairs, limit {max_pairs})", code="OUTLINE_TOO_COMPLEX")
+    sizes = np.asarray(sizes)
     first = np.arange(n) + 1
-    counts = np.maximum(stop - first, 0)
-    i_sorted = np.repeat(np.arange(n), counts)
+    cum = np.cumsum(counts)
+    start = 0
+    while start < n:
+        # the next batch of sweep positions holding at most _CHUNK_PAIRS candidate pairs
+        base = cum[start - 1] if start else 0
+        stop = max(start + 1, int(np.searchsorted(cum, base + _CHUNK_PAIRS, side="right")))
+        hit = _first_hit_in(a, b, loop_of, index_in, sizes, order, first[start:stop], counts[start:stop],
+                            np.arange(start, stop))
+        if hit is not None:
+            return hit
+        start = stop
+    return None
+
+
+def _first_hit_in(a, b, loop_of, index_in, sizes, order, first, counts, positions):
+    """Test the candidate pairs of a batch of sweep positions; the first crossing or ``None``."""
+    if counts.sum() == 0:
+        return None
+    i_sorted = np.repeat(positions, counts)
     offsets = np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts)
     j_sorted = np.repeat(first, counts) + offsets
     i, j = order[i_sorted], order[j_sorted]
+    xmin, xmax = np.minimum(a[:, 0], b[:, 0]), np.maximum(a[:, 0], b[:, 0])
     ymin, ymax = np.minimum(a[:, 1], b[:, 1]), np.maximum(a[:, 1], b[:, 1])
-    keep = (ymin[i] <= ymax[j]) & (ymin[j] <= ymax[i])
+    keep = (ymin[i] <= ymax[j]) & (ymin[j] <= ymax[i]) & (xmin[i] <= xmax[j]) & (xmin[j] <= xmax[i])
     same = loop_of[i] == loop_of[j]
-    size = np.asarray(sizes)[loop_of[i]]
+    size = sizes[loop_of[i]]
     gap = np.abs(index_in[i] - index_in[j])
     adjacent = same & ((gap == 1) | (gap == size - 1))
     i, j = i[keep & ~adjacent], j[keep & ~adjacent]

@@ -136,13 +136,15 @@ def _decode(data, name, options):
             if w * h <= options.max_pixels:
                 img.load()
         except (PILImage.DecompressionBombError, PILImage.DecompressionBombWarning) as exc:
-            raise LimitError(f"image refused as a decompression bomb: {exc}", source=name) from None
+            raise LimitError(f"image refused as a decompression bomb: {exc}", source=name,
+                             code="IMAGE_TOO_LARGE") from None
         except UnidentifiedImageError:
             raise DrawingImportError("not an image Pillow can read", source=name, code="NOT_IMAGE") from None
         except (OSError, SyntaxError, ValueError) as exc:
             raise DrawingImportError(f"corrupt or truncated image: {exc}", source=name, code="CORRUPT_IMAGE") from None
     if w * h > options.max_pixels:
-        raise LimitError(f"image is {w}x{h} pixels, more than the limit of {options.max_pixels}", source=name)
+        raise LimitError(f"image is {w}x{h} pixels, more than the limit of {options.max_pixels} "
+                         "(BitmapImportOptions.max_pixels)", source=name, code="IMAGE_TOO_LARGE")
     return img
 
 

@@ -433,7 +433,8 @@ def merge_drawings(drawings: list[Drawing], stems: list[str] | None = None) -> D
     return drawing
 
 
-def import_drawings(paths, *, tolerance: float = 0.25, importer: str | None = None) -> Drawing:
+def import_drawings(paths, *, tolerance: float = 0.25, importer: str | None = None,
+                    limits: dict | None = None) -> Drawing:
     """Read drawings (SVG files, images) into one :class:`Drawing`.
 
     Parameters
@@ -444,6 +445,9 @@ def import_drawings(paths, *, tolerance: float = 0.25, importer: str | None = No
         Curve flattening / contour simplification tolerance in canvas units.
     importer : str, optional
         Importer id for every file; default: chosen by file extension.
+    limits : dict, optional
+        Limit options (``max_bytes``, ``max_vertices``, ``max_elements``, ``max_pixels``, ...)
+        given to each importer whose ``Options`` has that field.
 
     Raises
     ------
@@ -455,7 +459,9 @@ def import_drawings(paths, *, tolerance: float = 0.25, importer: str | None = No
     drawings, stems = [], []
     for path in paths:
         plugin = registry.get("importers", importer) if importer else registry.for_filename("importers", path)
-        drawings.append(plugin.read_drawing(path, plugin.Options(tolerance=tolerance), finish=False))
+        fields = set(getattr(plugin.Options, "__dataclass_fields__", ()))
+        extra = {k: v for k, v in (limits or {}).items() if k in fields and v is not None}
+        drawings.append(plugin.read_drawing(path, plugin.Options(tolerance=tolerance, **extra), finish=False))
         stems.append(Path(str(path)).stem)
     return merge_drawings(drawings, stems if len(paths) > 1 else None)
 
@@ -596,7 +602,7 @@ def read_source(source, max_bytes: int) -> tuple[bytes, str]:
         except OSError as exc:
             raise DrawingImportError(f"cannot read: {exc.strerror or exc}", source=name, code="READ_ERROR") from None
     if len(data) > max_bytes:
-        raise LimitError(f"file is larger than the limit of {max_bytes} bytes", source=str(name))
+        raise LimitError(f"file is larger than the limit of {max_bytes} bytes", source=str(name), code="FILE_TOO_LARGE")
     return data, str(name)
 
 

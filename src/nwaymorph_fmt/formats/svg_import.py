@@ -33,7 +33,7 @@ import numpy as np
 import svgelements as se
 from lxml import etree
 
-from ..errors import DrawingImportError, UnsafeInputError
+from ..errors import DrawingImportError, LimitError, NwaymorphError, UnsafeInputError
 from ..io.xml_safety import parse_xml
 from ..model import Canvas, PoseSource, Style
 from ._outline import (
@@ -70,11 +70,23 @@ class SvgImportOptions:
     tolerance : float
         Largest distance, in user units, between a curve and its flattened polyline (> 0).
     max_bytes : int
-        Largest file accepted (bytes).
+        Largest file accepted (bytes; ``FILE_TOO_LARGE``).
+    max_vertices : int
+        Most outline points the flattened document may have (``TOO_MANY_VERTICES``); checked
+        before each curve is sampled, so a huge circle or Bézier is refused, not computed.
+    max_elements : int
+        Most elements visited, ``<use>`` clones counted each time they are expanded
+        (``TOO_MANY_ELEMENTS``; a chain of clones of clones cannot blow up exponentially).
+    max_canvas : float
+        Largest canvas width or height in user units; larger, non-finite or non-positive
+        sizes are refused (``BAD_ATTRIBUTE``).
     """
 
     tolerance: float = 0.25
     max_bytes: int = 64 * 1024 * 1024
+    max_vertices: int = 250_000
+    max_elements: int = 20_000
+    max_canvas: float = 1e7
 
 
 class _Context:
@@ -84,6 +96,9 @@ class _Context:
         self.source = source
         self.root = root
         self.tol = float(options.tolerance)
+        self.options = options
+        self.vertices = 0  # outline points produced so far (max_vertices)
+        self.elements = 0  # elements visited so far, clones counted (max_elements)
         self.notes: list[str] = []
         self.where = ""  # the layer being read, for messages
         self.ids = {el.get("id"): el for el in root.iter() if isinstance(el.tag, str) and el.get("id")}
@@ -94,6 +109,22 @@ class _Context:
         if element is not None:
             message = f"{self.where + ', ' if self.where else ''}element {_describe(element)}: {message}"
         return cls(message, source=self.source, line=line, code=code)
+
+    def spend_vertices(self, n, element):
+        """Count ``n`` more outline points; refuse the document past ``max_vertices``."""
+        self.vertices += n
+        if self.vertices > self.options.max_vertices:
+            raise self.error(f"the flattened drawing needs more than {self.options.max_vertices} outline points "
+                             "(SvgImportOptions.max_vertices / --max-vertices)", element, "TOO_MANY_VERTICES",
+                             LimitError)
+
+    def visit(self, element):
+        """Count one more element visited; refuse the document past ``max_elements``."""
+        self.elements += 1
+        if self.elements > self.options.max_elements:
+            raise self.error(f"more than {self.options.max_elements} elements (clones counted each time "
+                             "they are used; SvgImportOptions.max_elements)", element, "TOO_MANY_ELEMENTS",
+                             LimitError)
 
 
 def _local(el):
@@ -162,11 +193,16 @@ def _number(text, default=1.0):
         value = float(text.strip().rstrip("%")) / (100.0 if text.strip().endswith("%") else 1.0)
     except (AttributeError, ValueError):
         return default
+    if math.isnan(value):
+        return default
     return min(max(value, 0.0), 1.0)
 
 
 def _color(text):
-    c = se.Color(text)
+    try:
+        c = se.Color(text)
+    except (ValueError, TypeError, ArithmeticError, IndexError):  # e.g. rgb(1e400,0,0)
+        return None
     if c.value is None:
         return None
     return (c.red / 255.0, c.green / 255.0, c.blue / 255.0, c.alpha / 255.0)
@@ -212,6 +248,9 @@ def _style(ctx, computed, opacity, scale, el):
     if stroke is not None:
         stroke = (*stroke[:3], stroke[3] * _number(computed.get("stroke-opacity", "1")))
     width = _length(ctx, computed.get("stroke-width", "1"), el, "stroke-width")
+    if not (math.isfinite(width * scale) and width >= 0):
+        raise ctx.error(f"stroke-width={computed.get('stroke-width')!r} is not a finite length >= 0", el,
+                        "BAD_ATTRIBUTE")
     return Style(fill=fill, stroke=stroke, stroke_width=width * scale, opacity=opacity)
 
 
@@ -228,7 +267,7 @@ def _length(ctx, text, el, attr, default=0.0):
     try:
         value = se.Length(text.strip()).value(ppi=96.0)
         return float(value)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, ArithmeticError):
         raise ctx.error(f"cannot read {attr}={text!r} as a length (percentages "
                         "and font-relative units are not supported)", el, "BAD_ATTRIBUTE") from None
 
@@ -239,18 +278,37 @@ def _matrix(ctx, el):
         return np.eye(3)
     try:
         m = se.Matrix(text)
-    except (ValueError, IndexError):
+    except (ValueError, IndexError, TypeError, ArithmeticError):
         raise ctx.error(f"cannot read transform={text!r}", el, "BAD_ATTRIBUTE") from None
-    return np.array([[m.a, m.c, m.e], [m.b, m.d, m.f], [0.0, 0.0, 1.0]])
+    out = np.array([[m.a, m.c, m.e], [m.b, m.d, m.f], [0.0, 0.0, 1.0]])
+    if not np.all(np.isfinite(out)):
+        raise ctx.error(f"transform={text[:80]!r} is not finite", el, "BAD_ATTRIBUTE")
+    return out
 
 
 def _numbers(text):
     return [float(t) for t in re.split(r"[\s,]+", (text or "").strip()) if t]
 
 
+_NUMBER = re.compile(rb"\d+")
+
+
+def _check_point_count(ctx, el, tag):
+    """Refuse path data or a point list with more points than the vertex limit allows, before
+    svgelements builds one Python object per segment (seconds for a million of them)."""
+    text = el.get("d" if tag == "path" else "points")
+    if text is None or len(text) < 1000:
+        return
+    # every point needs at least one run of digits per coordinate: an upper bound on the points
+    points = len(_NUMBER.findall(text.encode("ascii", "replace"))) // 2
+    if ctx.vertices + points > ctx.options.max_vertices:
+        ctx.spend_vertices(points, el)
+
+
 def _svg_path(ctx, el, tag):
     """The element's geometry as an (untransformed) svgelements Path."""
     g = lambda name: _length(ctx, el.get(name), el, name)  # noqa: E731
+    _check_point_count(ctx, el, tag)
     try:
         if tag == "path":
             return se.Path(el.get("d") or "")
@@ -272,13 +330,28 @@ def _svg_path(ctx, el, tag):
         if tag == "polygon":
             path.closed()
         return path
-    except (ValueError, IndexError, TypeError) as exc:
-        raise ctx.error(f"cannot read the <{tag}> geometry ({exc or 'syntax error'})",
+    except (ValueError, IndexError, TypeError, ArithmeticError) as exc:
+        raise ctx.error(f"cannot read the <{tag}> geometry ({str(exc)[:200] or 'syntax error'})",
                         el, "BAD_GEOMETRY") from None
 
 
-def _flatten(path, tol):
-    """Subpaths of an svgelements Path as ``(points, closed)`` polylines, within ``tol`` of it."""
+def _segment_pieces(seg, tol):
+    """Number of polyline pieces for one curved segment (``ValueError`` if it is not finite)."""
+    if isinstance(seg, se.CubicBezier):
+        return bezier_pieces([seg.start, seg.control1, seg.control2, seg.end], tol)
+    if isinstance(seg, se.QuadraticBezier):
+        return bezier_pieces([seg.start, seg.control, seg.end], tol)
+    if isinstance(seg, se.Arc):
+        return arc_pieces(max(seg.rx, seg.ry), seg.sweep, tol)
+    return 1
+
+
+def _flatten(path, tol, spend=lambda n: None):
+    """Subpaths of an svgelements Path as ``(points, closed)`` polylines, within ``tol`` of it.
+
+    ``spend(n)`` is called with the number of points each segment is about to add (before they
+    are computed), so a limit can refuse a curve that would need billions of them.
+    """
     loops, cur = [], None
     for seg in path:
         if isinstance(seg, se.Move):
@@ -294,20 +367,22 @@ def _flatten(path, tol):
         if cur is None:
             cur = [(seg.start.x, seg.start.y)]
         if isinstance(seg, se.Line):
+            spend(1)
             cur.append((seg.end.x, seg.end.y))
             continue
-        if isinstance(seg, se.CubicBezier):
-            n = bezier_pieces([seg.start, seg.control1, seg.control2, seg.end], tol)
-        elif isinstance(seg, se.QuadraticBezier):
-            n = bezier_pieces([seg.start, seg.control, seg.end], tol)
-        elif isinstance(seg, se.Arc):
-            n = arc_pieces(max(seg.rx, seg.ry), seg.sweep, tol)
-        else:
-            n = 1
+        n = _segment_pieces(seg, tol)
+        spend(n)
         cur.extend(map(tuple, seg.npoint(np.linspace(0.0, 1.0, n + 1)[1:])))
     if cur:
         loops.append((cur, False))
     return loops
+
+
+def _crossing(ctx, q, el):
+    try:
+        return first_crossing([q])
+    except LimitError as exc:
+        raise ctx.error(exc.message, el, exc.code, LimitError) from None
 
 
 def _loops(ctx, el, matrix, where):
@@ -319,20 +394,37 @@ def _loops(ctx, el, matrix, where):
     # canvas error within tol. (Transforming the path first is not exact: svgelements re-fits
     # arcs under skew or non-uniform scale to an ellipse with a different parameterisation.)
     linear, shift = matrix[:2, :2], matrix[:2, 2]
+    if not np.all(np.isfinite(matrix)):
+        raise ctx.error("the composed transform is not finite (overflow)", el, "BAD_ATTRIBUTE")
     sigma = float(np.linalg.svd(linear, compute_uv=False)[0])
-    if not sigma > 0 or abs(np.linalg.det(linear)) <= 1e-12 * sigma * sigma:
+    with np.errstate(over="ignore"):
+        det = abs(np.linalg.det(linear))
+    if not math.isfinite(sigma * sigma):
+        raise ctx.error("the composed transform scales beyond floating point range", el, "BAD_ATTRIBUTE")
+    if not sigma > 0 or det <= 1e-12 * sigma * sigma:
         raise ctx.error("the transform flattens the shape to a line or a point", el, "DEGENERATE")
     eps = ctx.tol * 1e-3
     loops = []
-    for points, closed in _flatten(path, ctx.tol / sigma):
-        p = np.asarray(points, dtype=np.float64) @ linear.T + shift
+    try:
+        flat = _flatten(path, ctx.tol / sigma, lambda n: ctx.spend_vertices(n, el))
+    except NwaymorphError:
+        raise
+    except (ValueError, ArithmeticError, IndexError, TypeError) as exc:  # svgelements on hostile numbers
+        raise ctx.error(f"cannot flatten the <{tag}> geometry ({str(exc)[:200] or 'bad numbers'})",
+                        el, "BAD_GEOMETRY") from None
+    for points, closed in flat:
+        with np.errstate(over="ignore", invalid="ignore"):
+            p = np.asarray(points, dtype=np.float64) @ linear.T + shift
+        if not np.all(np.isfinite(p)):
+            raise ctx.error("coordinates are not finite numbers (or overflow in the transform)", el,
+                            "NON_FINITE_NUMBER")
         if len(p) < 2:
             continue  # a lone moveto draws nothing
         if not closed and np.hypot(*(p[-1] - p[0])) > max(eps, 1e-9):
             raise ctx.error(f"open path (its end {tuple(np.round(p[-1], 3))} "
                             f"does not join its start {tuple(np.round(p[0], 3))}); close it (Z)", el, "OPEN_PATH")
         q = clean_loop(p, eps)
-        if len(q) >= 3 and abs(signed_area(q)) <= eps * eps and first_crossing([q]) is not None:
+        if len(q) >= 3 and abs(signed_area(q)) <= eps * eps and _crossing(ctx, q, el) is not None:
             loops = [q]  # a figure eight has no net area: report the crossing, not degeneracy
             break
         if len(q) < 3 or abs(signed_area(q)) <= eps * eps:
@@ -353,7 +445,10 @@ def _loops(ctx, el, matrix, where):
                             el, "BAD_HOLE")
         if any(point_in_polygon(h[0], other) for other in holes if other is not h):
             raise ctx.error("a hole inside a hole is not supported", el, "BAD_HOLE")
-    hit = first_crossing([outer, *holes])
+    try:
+        hit = first_crossing([outer, *holes])
+    except LimitError as exc:
+        raise ctx.error(exc.message, el, exc.code, LimitError) from None
     if hit is not None:
         x, y = hit[2]
         raise ctx.error(f"self-intersecting outline near ({x:.3f}, {y:.3f})",
@@ -377,6 +472,7 @@ class _Layer:
         tag = _local(el)
         if tag is None or tag in _SILENT:
             return
+        self.ctx.visit(el)
         decl = _declarations(el)
         if _hidden(decl):
             if tag in _CONTAINERS or tag in _SHAPES:
@@ -407,6 +503,8 @@ class _Layer:
         if any(u is el for u in self.uses):  # every cycle comes back to the same <use>
             raise self.ctx.error(f"the clone refers to itself through {href}", el, "CLONE_CYCLE")
         x, y = (_length(self.ctx, el.get(k), el, k) for k in ("x", "y"))
+        if not (math.isfinite(x) and math.isfinite(y)):
+            raise self.ctx.error("x/y of the clone are not finite", el, "BAD_ATTRIBUTE")
         matrix = matrix @ np.array([[1.0, 0.0, x], [0.0, 1.0, y], [0.0, 0.0, 1.0]])
         self.uses.append(el)
         try:
@@ -526,14 +624,27 @@ def _holds_shapes_outside_layers(el):
 
 
 def _canvas(ctx, root):
-    box = _numbers(root.get("viewBox"))
-    if len(box) == 4 and box[2] > 0 and box[3] > 0:
-        return Canvas(width=box[2], height=box[3])
-    w, h = root.get("width"), root.get("height")
     try:
-        return Canvas(width=_length(ctx, w, root, "width", 512.0), height=_length(ctx, h, root, "height", 512.0))
-    except DrawingImportError:
-        return Canvas()
+        box = _numbers(root.get("viewBox"))
+    except ValueError:
+        box = []
+    if len(box) == 4 and box[2] > 0 and box[3] > 0:
+        size = (box[2], box[3])
+        what = f"viewBox={root.get('viewBox')[:80]!r}"
+    else:
+        w, h = root.get("width"), root.get("height")
+        try:
+            size = (_length(ctx, w, root, "width", 512.0), _length(ctx, h, root, "height", 512.0))
+        except DrawingImportError:
+            return Canvas()
+        if size[0] <= 0 or size[1] <= 0:
+            return Canvas()  # width="0" or negative: no usable size given, as if absent
+        what = f"width={str(w)[:40]!r} height={str(h)[:40]!r}"
+    limit = ctx.options.max_canvas
+    if not all(math.isfinite(v) and 0 < v <= limit for v in size):
+        raise DrawingImportError(f"canvas size {what} is not a finite size of at most {limit:g} user units",
+                                 source=ctx.source, line=root.sourceline, code="BAD_ATTRIBUTE")
+    return Canvas(width=size[0], height=size[1])
 
 
 def _pose(ctx, el, matrix, name, layer_id, stem):
@@ -586,7 +697,7 @@ def read_svg(source, options: SvgImportOptions | None = None, *, finish: bool = 
         outline, bad attribute or marker (naming the layer and element id, with the line).
     """
     options = options or SvgImportOptions()
-    if not options.tolerance > 0:
+    if not (options.tolerance > 0 and math.isfinite(options.tolerance)):
         raise DrawingImportError(f"tolerance must be > 0, not {options.tolerance}", code="BAD_OPTION")
     data, name = read_source(source, options.max_bytes)
     root = _parse(data, name)

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from lxml import etree
 
-from ..errors import ParseError, UnsafeInputError
+from ..errors import LimitError, ParseError, UnsafeInputError
 
 __all__ = ["parse_xml"]
 
@@ -29,12 +29,23 @@ def parse_xml(data: bytes, name: str):
         Not well-formed XML (``XML_SYNTAX``, with line and column).
     UnsafeInputError
         The document declares or uses entities (``XML_ENTITY``).
+    LimitError
+        Elements nested deeper than 256 levels (``DOCUMENT_TOO_DEEP``) or an attribute value or
+        text node over 10 MB (``XML_NODE_TOO_LARGE``).
     """
     try:
         tree = etree.fromstring(data, _parser()).getroottree()
     except etree.XMLSyntaxError as exc:
         line, col = (exc.position if exc.position else (None, None))
         msg = str(exc.msg or exc).split(", line ")[0]
+        # libxml2's own resource limits (huge_tree=False): nesting over 256 levels, a text node
+        # or attribute value over 10 MB; each has its own limit code
+        if "Excessive depth" in msg:
+            raise LimitError(f"elements nested deeper than libxml2's limit of 256 levels ({msg})", source=name,
+                             line=line, column=col, code="DOCUMENT_TOO_DEEP") from None
+        if "Resource limit exceeded" in msg or "Huge input lookup" in msg or "section too big" in msg:
+            raise LimitError(f"an attribute value or text node is over libxml2's 10 MB limit ({msg})",
+                             source=name, line=line, column=col, code="XML_NODE_TOO_LARGE") from None
         raise ParseError(f"not well-formed XML: {msg}", source=name, line=line, column=col,
                          code="XML_SYNTAX") from None
     dtd = tree.docinfo.internalDTD

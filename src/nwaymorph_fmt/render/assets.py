@@ -53,7 +53,8 @@ def decode_image(image, base_dir=None, *, pointer=None, max_pixels=MAX_IMAGE_PIX
     try:
         with PILImage.open(io.BytesIO(data)) as im:
             if im.width * im.height > max_pixels:
-                raise LimitError(f"image is {im.width}x{im.height}, more than {max_pixels} pixels", pointer=pointer)
+                raise LimitError(f"image is {im.width}x{im.height}, more than {max_pixels} pixels", pointer=pointer,
+                                 code="IMAGE_TOO_LARGE")
             rgba = np.asarray(im.convert("RGBA"), dtype=np.uint8)
     except LimitError:
         raise

@@ -89,7 +89,8 @@ def fit_viewport(canvas_size, size=None, scale=None) -> Viewport:
             raise ExportError(f"output size must be positive, not {w}x{h}")
         s = min(w / cw, h / ch) if scale is None else float(scale)
     if w * h > MAX_OUTPUT_PIXELS:
-        raise LimitError(f"output of {w}x{h} pixels is too large")
+        raise LimitError(f"output of {w}x{h} pixels is over the {MAX_OUTPUT_PIXELS}-pixel limit",
+                         code="OUTPUT_TOO_LARGE")
     return Viewport(w, h, s, (0.5 * (w - cw * s), 0.5 * (h - ch * s)))
 
 
@@ -155,7 +156,8 @@ class Renderer:
         self._plans = [self._plan(part) for part in rig.parts_in_draw_order()]
         w, h = self.viewport.width * self.supersample, self.viewport.height * self.supersample
         if w * h > MAX_OUTPUT_PIXELS:
-            raise LimitError(f"supersampled surface of {w}x{h} pixels is too large")
+            raise LimitError(f"supersampled surface of {w}x{h} pixels is over the {MAX_OUTPUT_PIXELS}-pixel limit",
+                             code="OUTPUT_TOO_LARGE")
         self._info = skia.ImageInfo.Make(w, h, skia.ColorType.kRGBA_F32_ColorType, skia.AlphaType.kPremul_AlphaType)
         self._surface = skia.Surface.MakeRaster(self._info)
         if self._surface is None:
