@@ -58,6 +58,9 @@ def decode_image(image, base_dir=None, *, pointer=None, max_pixels=MAX_IMAGE_PIX
             rgba = np.asarray(im.convert("RGBA"), dtype=np.uint8)
     except LimitError:
         raise
-    except (OSError, ValueError, PILImage.DecompressionBombError) as exc:
+    except PILImage.DecompressionBombError as exc:  # Pillow's own cap, checked when the header is read
+        raise LimitError(f"image {image.id!r} refused as a decompression bomb: {exc}", pointer=pointer,
+                         code="IMAGE_TOO_LARGE") from None
+    except (OSError, ValueError) as exc:
         raise RigFormatError(f"cannot decode image {image.id!r}: {exc}", pointer=pointer) from None
     return rgba
