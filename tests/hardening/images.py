@@ -84,4 +84,7 @@ BROKEN = {
     "palette_missing": (raw_png(8, 8, 8, 3, b"\x00" * 72), "NO_ALPHA"),
     "not_an_image": (b"GIF89a" + b"\x00" * 40, "NOT_IMAGE"),
     "empty_file": (b"", "NOT_IMAGE"),
+    # found by benchmarks/fuzz.py: Pillow raised IndexError on an empty iCCP chunk
+    "empty_iccp_chunk": (png_chunks((b"IHDR", _GOOD[16:29]), (b"IDAT", zlib.compress(b"\x00" * 100)), (b"iCCP", b""),
+                                    (b"IEND", b"")), "CORRUPT_IMAGE"),
 }

@@ -57,6 +57,8 @@ HOSTILE = {
     "self_intersecting": (doc('<path d="M0 0 L10 10 L10 0 L0 10 Z"/>'), "SELF_INTERSECTION"),
     "zero_area": (doc('<path d="M0 0 L10 0 L20 0 Z"/>'), "DEGENERATE"),
     "coincident_points": (doc('<path d="M3 3 L3 3 L3 3 Z"/>'), "DEGENERATE"),
+    # found by benchmarks/fuzz.py: svgelements raised AttributeError on a 'v' with no current point
+    "path_vertical_without_start": (doc('<path d="visibility:hidden"/>'), "BAD_GEOMETRY"),
     "degenerate_transform": (doc('<rect width="5" height="5" transform="scale(1 0)"/>'), "DEGENERATE"),
 }
 

@@ -17,7 +17,9 @@ from __future__ import annotations
 
 import base64
 import io
+import struct
 import warnings
+import zlib
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -127,6 +129,12 @@ def alpha_outlines(alpha, tolerance: float = 0.5, min_hole_area: float = 4.0):
     return np.ascontiguousarray(outer), [np.ascontiguousarray(h) for h in holes], count - 1
 
 
+# what Pillow's decoders raise on damaged files; IndexError and struct.error come from chunk
+# parsers reading past a short payload (found by fuzzing: a PNG with a 1-byte sBIT-like chunk)
+_DECODER_ERRORS = (OSError, SyntaxError, ValueError, IndexError, KeyError, TypeError, EOFError,
+                   struct.error, zlib.error, ArithmeticError)
+
+
 def _decode(data, name, options):
     with warnings.catch_warnings():
         warnings.simplefilter("error", PILImage.DecompressionBombWarning)
@@ -140,7 +148,7 @@ def _decode(data, name, options):
                              code="IMAGE_TOO_LARGE") from None
         except UnidentifiedImageError:
             raise DrawingImportError("not an image Pillow can read", source=name, code="NOT_IMAGE") from None
-        except (OSError, SyntaxError, ValueError) as exc:
+        except _DECODER_ERRORS as exc:
             raise DrawingImportError(f"corrupt or truncated image: {exc}", source=name, code="CORRUPT_IMAGE") from None
     if w * h > options.max_pixels:
         raise LimitError(f"image is {w}x{h} pixels, more than the limit of {options.max_pixels} "
@@ -189,7 +197,11 @@ def read_bitmap(source, options: BitmapImportOptions | None = None, *, finish: b
     if not has_alpha:
         raise DrawingImportError("the image has no alpha channel, so no outline to take (save it with "
                                  "transparency)", source=name, code="NO_ALPHA")
-    alpha = np.asarray(img.convert("RGBA"))[..., 3].astype(np.float64) / 255.0
+    try:
+        alpha = np.asarray(img.convert("RGBA"))[..., 3].astype(np.float64) / 255.0
+    except _DECODER_ERRORS as exc:
+        raise DrawingImportError(f"cannot convert the {img.mode} image to RGBA: {exc}", source=name,
+                                 code="CORRUPT_IMAGE") from None
     try:
         outline, holes, dropped = alpha_outlines(alpha, options.tolerance, options.min_hole_area)
     except ValueError as exc:

@@ -59,6 +59,9 @@ _SILENT = {"defs", "metadata", "title", "desc", "style", "script", "clipPath", "
 _INHERITED = {"fill", "fill-opacity", "stroke", "stroke-opacity", "stroke-width", "visibility",
               "fill-rule", "color"}
 _PROPERTIES = _INHERITED | {"opacity", "display", "stop-color", "stop-opacity"}
+# what svgelements raises on text it cannot parse (e.g. AttributeError for d="v1" with no start
+# point, found by fuzzing): each becomes a located BAD_ATTRIBUTE / BAD_GEOMETRY
+_PARSER_ERRORS = (ValueError, IndexError, TypeError, ArithmeticError, AttributeError, KeyError)
 
 
 @dataclass(frozen=True, slots=True)
@@ -201,7 +204,7 @@ def _number(text, default=1.0):
 def _color(text):
     try:
         c = se.Color(text)
-    except (ValueError, TypeError, ArithmeticError, IndexError):  # e.g. rgb(1e400,0,0)
+    except _PARSER_ERRORS:  # e.g. rgb(1e400,0,0)
         return None
     if c.value is None:
         return None
@@ -267,7 +270,7 @@ def _length(ctx, text, el, attr, default=0.0):
     try:
         value = se.Length(text.strip()).value(ppi=96.0)
         return float(value)
-    except (TypeError, ValueError, ArithmeticError):
+    except _PARSER_ERRORS:
         raise ctx.error(f"cannot read {attr}={text!r} as a length (percentages "
                         "and font-relative units are not supported)", el, "BAD_ATTRIBUTE") from None
 
@@ -278,7 +281,7 @@ def _matrix(ctx, el):
         return np.eye(3)
     try:
         m = se.Matrix(text)
-    except (ValueError, IndexError, TypeError, ArithmeticError):
+    except _PARSER_ERRORS:
         raise ctx.error(f"cannot read transform={text!r}", el, "BAD_ATTRIBUTE") from None
     out = np.array([[m.a, m.c, m.e], [m.b, m.d, m.f], [0.0, 0.0, 1.0]])
     if not np.all(np.isfinite(out)):
@@ -330,7 +333,7 @@ def _svg_path(ctx, el, tag):
         if tag == "polygon":
             path.closed()
         return path
-    except (ValueError, IndexError, TypeError, ArithmeticError) as exc:
+    except _PARSER_ERRORS as exc:
         raise ctx.error(f"cannot read the <{tag}> geometry ({str(exc)[:200] or 'syntax error'})",
                         el, "BAD_GEOMETRY") from None
 
@@ -409,7 +412,7 @@ def _loops(ctx, el, matrix, where):
         flat = _flatten(path, ctx.tol / sigma, lambda n: ctx.spend_vertices(n, el))
     except NwaymorphError:
         raise
-    except (ValueError, ArithmeticError, IndexError, TypeError) as exc:  # svgelements on hostile numbers
+    except _PARSER_ERRORS as exc:  # svgelements on hostile numbers
         raise ctx.error(f"cannot flatten the <{tag}> geometry ({str(exc)[:200] or 'bad numbers'})",
                         el, "BAD_GEOMETRY") from None
     for points, closed in flat:

@@ -13,6 +13,7 @@ import io
 import numpy as np
 
 from ..errors import LimitError, RigFormatError
+from ..formats.bitmap_import import _DECODER_ERRORS
 from ..io.assets import image_bytes
 
 __all__ = ["MAX_IMAGE_PIXELS", "decode_image"]
@@ -61,6 +62,6 @@ def decode_image(image, base_dir=None, *, pointer=None, max_pixels=MAX_IMAGE_PIX
     except PILImage.DecompressionBombError as exc:  # Pillow's own cap, checked when the header is read
         raise LimitError(f"image {image.id!r} refused as a decompression bomb: {exc}", pointer=pointer,
                          code="IMAGE_TOO_LARGE") from None
-    except (OSError, ValueError) as exc:
+    except _DECODER_ERRORS as exc:
         raise RigFormatError(f"cannot decode image {image.id!r}: {exc}", pointer=pointer) from None
     return rgba
