@@ -111,3 +111,21 @@ def test_data_uri_with_wrong_type_or_broken_base64_is_refused_by_validation(uri,
     report = nwm.validate(doc)
     bad = [i for i in report.errors if i.code == "INVALID_DATA_URI"]
     assert bad and bad[0].pointer == "/images/0/uri" and words in bad[0].message, report.errors
+
+
+def test_largest_component_is_found_among_many():
+    from scipy import ndimage
+
+    from nwaymorph_fmt.formats.bitmap_import import alpha_outlines
+
+    rng = np.random.default_rng(5)
+    alpha = (rng.random((300, 300)) > 0.6).astype(float)  # thousands of specks
+    alpha[100:160, 40:200] = 1.0  # one clear largest blob (joined with specks touching it)
+    labels, count = ndimage.label(alpha >= 0.5)
+    sizes = ndimage.sum(alpha >= 0.5, labels, index=np.arange(1, count + 1))
+    outline, _, dropped = alpha_outlines(alpha, 0.0)
+    assert dropped == count - 1
+    lo, hi = outline.min(axis=0), outline.max(axis=0)
+    mask = labels == int(np.argmax(sizes)) + 1
+    rows, cols = np.nonzero(mask)
+    assert np.allclose(lo, [cols.min(), rows.min()], atol=1) and np.allclose(hi, [cols.max() + 1, rows.max() + 1], atol=1)

@@ -120,3 +120,14 @@ def test_cli_build_refuses_a_clone_bomb_and_writes_nothing(tmp_path, capsys):
     assert "more than 500 elements" in err and not out.exists() and "Traceback" not in err
     assert main(["build", str(src), "-o", str(out), "--max-elements", "0"]) == 2
     assert "--max-elements" in capsys.readouterr().err
+
+
+def test_validate_limits_from_the_command_line(tmp_path, square_path, capsys):
+    assert main(["validate", str(square_path), "--max-bytes", "100"]) == 2
+    assert "FILE_TOO_LARGE" in capsys.readouterr().out
+    assert main(["validate", str(square_path), "--max-vertices", "2"]) == 1
+    assert "TOO_MANY_VERTICES" in capsys.readouterr().out
+    assert main(["validate", str(square_path), "--max-depth", "2"]) == 2
+    assert "DOCUMENT_TOO_DEEP" in capsys.readouterr().out
+    assert main(["validate", str(square_path), "--max-bytes", "0"]) == 2
+    assert main(["validate", str(square_path), "--max-bytes", str(10 ** 9)]) == 0

@@ -19,6 +19,23 @@ def add_args(parser):
     parser.add_argument("files", nargs="+", metavar="FILE", help="rig files (.json or .svg); '-' reads standard input")
     parser.add_argument("--format", choices=("text", "json"), default="text", help="output format (default: text)")
     parser.add_argument("--strict", action="store_true", help="treat warnings as failures (exit 1)")
+    limits = parser.add_argument_group("input limits (see SECURITY.md)")
+    limits.add_argument("--max-bytes", type=int, metavar="N", help="largest file in bytes (default: 256 MiB)")
+    limits.add_argument("--max-depth", type=int, metavar="N", help="deepest JSON nesting (default: 64)")
+    limits.add_argument("--max-vertices", type=int, metavar="N", help="most vertices in one part (default: 2000000)")
+
+
+def limits_from_args(args):
+    """The :class:`~nwaymorph_fmt.io.limits.Limits` asked for on the command line (defaults elsewhere)."""
+    from dataclasses import replace
+
+    from ..io.limits import DEFAULT_LIMITS
+
+    given = {k: getattr(args, k, None) for k in ("max_bytes", "max_depth", "max_vertices")}
+    for name, value in given.items():
+        if value is not None and value <= 0:
+            raise ValueError(f"--{name.replace('_', '-')} must be > 0, not {value}")
+    return replace(DEFAULT_LIMITS, **{k: v for k, v in given.items() if v is not None})
 
 
 def _plural(n, word):
@@ -29,7 +46,12 @@ def run(args) -> int:
     if args.files.count("-") > 1:
         print("nwaymorph validate: '-' (standard input) can be given only once", file=sys.stderr)
         return EXIT_UNREADABLE
-    reports = [validate(f) for f in args.files]
+    try:
+        limits = limits_from_args(args)
+    except ValueError as exc:
+        print(f"nwaymorph validate: {exc}", file=sys.stderr)
+        return EXIT_UNREADABLE
+    reports = [validate(f, limits=limits) for f in args.files]
     if args.format == "json":
         json.dump({"files": [r.as_dict() for r in reports]}, sys.stdout, indent=2)
         sys.stdout.write("\n")

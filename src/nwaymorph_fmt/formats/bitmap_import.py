@@ -100,7 +100,9 @@ def alpha_outlines(alpha, tolerance: float = 0.5, min_hole_area: float = 4.0):
     labels, count = ndimage.label(mask)  # 4-connected, as find_contours' default for the high side
     if count == 0:
         raise ValueError("no pixel is at least half opaque")
-    sizes = ndimage.sum(mask, labels, index=np.arange(1, count + 1))
+    # component sizes in one linear pass (ndimage.sum with an index per label took seconds for a
+    # noisy image with 10**5 components, found by fuzzing)
+    sizes = np.bincount(labels.ravel(), minlength=count + 1)[1:]
     keep = int(np.argmax(sizes)) + 1
     # other components' opaque pixels become transparent; the faint rim around this one stays
     only = np.where((labels == keep) | ~mask, a, 0.0)
