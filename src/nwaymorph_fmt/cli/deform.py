@@ -21,14 +21,15 @@ Each deformed part needs at least two handles.
 from __future__ import annotations
 
 import copy
-import json
 import sys
 
 import numpy as np
 
 from .pose import _point_arg
 
-__all__ = ["add_args", "run", "read_handles"]
+__all__ = ["add_args", "run", "read_handles", "HANDLES_MAX_BYTES"]
+
+HANDLES_MAX_BYTES = 16 * 1024 * 1024
 
 
 def add_args(parser):
@@ -73,20 +74,26 @@ def read_handles(path, part_ids) -> dict[str, tuple[dict[int, tuple[float, float
     ------
     ParseError
         Not JSON (with line and column).
+    LimitError
+        Over 16 MiB (``FILE_TOO_LARGE``) or nested too deeply (``DOCUMENT_TOO_DEEP``).
+    RigFormatError
+        The file cannot be read (``FILE_NOT_FOUND``, ``FILE_NOT_READABLE``).
     MappingError
         Wrong structure or unknown part, located by JSON pointer.
     """
     from ..errors import MappingError, ParseError
+    from ..io.limits import Limits
+    from ..io.read import parse_json, read_source
 
+    # the rig reader's strict JSON: size limit (FILE_TOO_LARGE) and nesting limit
+    # (DOCUMENT_TOO_DEEP) instead of a silent truncation and a RecursionError traceback
+    limits = Limits(max_bytes=HANDLES_MAX_BYTES)
+    raw, name = read_source(path, limits)
     try:
-        with open(path, "rb") as fh:
-            data = json.loads(fh.read(16 * 1024 * 1024).decode("utf-8"))
-    except OSError as err:
-        raise MappingError(f"cannot read handles file: {err.strerror}", source=str(path)) from None
+        text = raw.decode("utf-8")
     except UnicodeDecodeError:
-        raise ParseError("handles file is not UTF-8 text", source=str(path)) from None
-    except json.JSONDecodeError as err:
-        raise ParseError(err.msg, source=str(path), line=err.lineno, column=err.colno) from None
+        raise ParseError("handles file is not UTF-8 text", source=name, code="NOT_UTF8") from None
+    data = parse_json(text, name, limits).document
     if not isinstance(data, dict) or len(set(data) & {"handles", "parts"}) != 1 or set(data) - {"handles", "parts"}:
         raise MappingError('expected an object with exactly one of "handles" or "parts"', source=str(path), pointer="")
     if "handles" in data:

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-__all__ = ["Issue", "Report", "CODES", "ERROR", "WARNING", "INFO"]
+__all__ = ["Issue", "Report", "CODES", "ERROR", "WARNING", "INFO", "MAX_ISSUES_PER_CODE"]
+
+MAX_ISSUES_PER_CODE = 200  # issues of one code kept in a report; the rest are counted in Report.omitted
 
 ERROR, WARNING, INFO = "error", "warning", "info"
 
@@ -118,8 +120,17 @@ class Report:
     source: str
     issues: list[Issue] = field(default_factory=list)
     readable: bool = True
+    omitted: dict = field(default_factory=dict, compare=False, repr=False)
+    _counts: dict = field(default_factory=dict, compare=False, repr=False)
 
     def add(self, code: str, pointer: str, message: str, severity: str | None = None) -> None:
+        """Record an issue; past ``MAX_ISSUES_PER_CODE`` of one code only count it in ``omitted``
+        (a hostile document with 10**5 duplicate ids must not give a report of 10**5 lines)."""
+        n = self._counts.get(code, 0)
+        self._counts[code] = n + 1
+        if n >= MAX_ISSUES_PER_CODE:
+            self.omitted[code] = self.omitted.get(code, 0) + 1
+            return
         self.issues.append(Issue(code, severity or CODES[code][0], pointer, message))
 
     @property

@@ -43,14 +43,13 @@ def _numeric_ok(instance, spec) -> bool:
     if a.dtype.kind not in "if" or a.ndim != (2 if cols else 1) or (cols and a.shape[1] != cols):
         return False
     if a.dtype.kind == "f":
-        # booleans upcast silently to 0.0/1.0: look at those candidates only
-        cand = np.flatnonzero((a == 0) | (a == 1))
-        flat = instance if not cols else None
-        for idx in cand[:1000].tolist():
-            v = flat[idx] if flat is not None else instance[idx // cols][idx % cols]
-            if isinstance(v, bool):
+        # booleans upcast silently to 0.0/1.0: look at those candidates only, every one of them
+        # (giving up after 1000 sent 2.5 million zero vertices down the item-by-item path: 80 s)
+        cand = np.flatnonzero((a == 0) | (a == 1)).tolist()
+        if cols:
+            if any(isinstance(instance[idx // cols][idx % cols], bool) for idx in cand):
                 return False
-        if len(cand) > 1000:
+        elif any(isinstance(instance[idx], bool) for idx in cand):
             return False
         if spec.get("integer") and np.any(np.isfinite(a) & (a != np.round(a))):
             return False
