@@ -158,3 +158,36 @@ def test_studio_survives_concurrent_saves_and_frames_without_corrupting_the_rig(
     assert rig.poses[1].name in {f"variant {k}" for k in range(3)}
     assert nwm.validate(rig_file).ok and nwm.load(tmp_path / "strip.json.bak") is not None
     assert sorted(p.name for p in tmp_path.iterdir()) == ["strip.json", "strip.json.bak"]
+
+
+def test_a_save_between_choosing_the_interpolator_and_solving_cannot_mislabel_a_frame(tmp_path):
+    """A PUT from another thread right after frame() picked its interpolator: the frame must still
+    be labelled with the pose ids of the rig it was solved on (it waits for the save or precedes it)."""
+    from nwaymorph_fmt.studio import StudioSession
+
+    rig_file = tmp_path / "strip.json"
+    shutil.copyfile(STRIP, rig_file)
+    session = StudioSession(rig_file)
+    old_ids = list(session.rig.pose_ids)
+    doc = json.loads(rig_file.read_text())
+    renamed = json.loads(json.dumps(doc).replace('"up"', '"lifted"'))
+    assert "lifted" in json.dumps(renamed)
+    real = session.interpolator
+
+    def interleaved(*args, **kwargs):
+        out = real(*args, **kwargs)
+        saver = threading.Thread(target=session.put_rig, args=(json.dumps(renamed).encode(),))
+        saver.start()
+        saver.join(timeout=0.5)  # without the lock held across, the save completes right here
+        return out
+
+    session.interpolator = interleaved
+    frame = session.frame({"u": "0.3", "v": "0"})
+    assert list(frame["weights"]) == old_ids
+    session.interpolator = real
+    time.sleep(0.1)
+    for _ in range(50):
+        if "lifted" in session.rig.pose_ids:
+            break
+        time.sleep(0.1)
+    assert "lifted" in session.rig.pose_ids and list(session.frame({"u": "0.3", "v": "0"})["weights"]) != old_ids

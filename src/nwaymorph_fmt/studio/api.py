@@ -210,8 +210,10 @@ class StudioSession:
             precision = int(precision)
         mode = query.get("mode", "rigid")
         shear = _flag(query["shear"], "shear") if "shear" in query else None
-        interp, shear = self.interpolator(mode, shear)
+        # the interpolator and the pose ids are taken under the same lock as the solve: a save
+        # between them (another request thread) would label old weights with new pose ids
         with self._lock:  # one solve at a time: the factorisations are not promised thread-safe
+            interp, shear = self.interpolator(mode, shear)
             pose_ids = self.rig.pose_ids
             frame = interp.frame((u, v))
         return frame_to_json(frame, pose_ids, mode=mode, shear_limiting=shear, precision=precision)
@@ -221,8 +223,8 @@ class StudioSession:
         n = int(_finite(query.get("n", 48), "n"))
         if not 2 <= n <= _MAX_FIELD:
             raise ApiError(400, f"n must be between 2 and {_MAX_FIELD}", code="BAD_PARAMETER")
-        interp, _ = self.interpolator("rigid", None)
         with self._lock:
+            interp, _ = self.interpolator("rigid", None)
             dom = self.rig.pose_space.resolved_domain(self.rig.positions)
             pose_ids = self.rig.pose_ids
             us = np.linspace(dom.min[0], dom.max[0], n)
