@@ -131,3 +131,18 @@ def test_validate_limits_from_the_command_line(tmp_path, square_path, capsys):
     assert "DOCUMENT_TOO_DEEP" in capsys.readouterr().out
     assert main(["validate", str(square_path), "--max-bytes", "0"]) == 2
     assert main(["validate", str(square_path), "--max-bytes", str(10 ** 9)]) == 0
+
+
+def test_mapping_refuses_outlines_over_its_point_limit_in_bounded_memory(tmp_path, capsys):
+    from nwaymorph_fmt.mapping import build_rig_with_report
+
+    t = np.linspace(0, 2 * np.pi, 1_000_000, endpoint=False)
+    big = np.c_[np.cos(t), np.sin(t)] * 100  # once: a 602 GiB box-test matrix in the simplification
+    square = np.array([[0, 0], [10, 0], [10, 10], [0, 10]], float)
+    with pytest.raises(LimitError) as info:
+        build_rig_with_report({"a": square, "b": big}, {"a": (0, 0), "b": (1, 0)})
+    assert info.value.code == "TOO_MANY_VERTICES" and info.value.pointer == "/outlines/b/0"
+    src, out = tmp_path / "ring.svg", tmp_path / "ring.json"
+    src.write_bytes(doc(f'<polygon points="{polygon(3000, 400)}"/>'))
+    assert main(["build", str(src), "-o", str(out), "--max-outline-points", "1000"]) == 2
+    assert "over the limit of 1000" in capsys.readouterr().err and not out.exists()

@@ -49,6 +49,8 @@ def add_args(parser):
     limits.add_argument("--max-elements", type=int, metavar="N",
                         help="most SVG elements visited, clones counted each use (default: 20000)")
     limits.add_argument("--max-pixels", type=int, metavar="N", help="largest image, width x height (default: 32 Mi)")
+    limits.add_argument("--max-outline-points", type=int, metavar="N",
+                        help="most points in one part's outline given to the mapping (default: 20000)")
 
 
 def _min_angle_degrees(vertices, triangles):
@@ -90,7 +92,7 @@ def _check_args(args):
         raise DrawingImportError(f"--tolerance must be > 0, not {args.tolerance}", code="BAD_OPTION")
     if args.max_area is not None and not args.max_area > 0:
         raise DrawingImportError(f"--max-area must be > 0, not {args.max_area}", code="BAD_OPTION")
-    for flag in ("max_bytes", "max_vertices", "max_elements", "max_pixels"):
+    for flag in ("max_bytes", "max_vertices", "max_elements", "max_pixels", "max_outline_points"):
         value = getattr(args, flag, None)
         if value is not None and value <= 0:
             raise DrawingImportError(f"--{flag.replace('_', '-')} must be > 0, not {value}", code="BAD_OPTION")
@@ -140,6 +142,8 @@ def run(args) -> int:
     options = {"tolerance": args.tolerance}
     if args.max_area is not None:
         options["max_area"] = args.max_area
+    if args.max_outline_points is not None:
+        options["max_outline_points"] = args.max_outline_points
     rig, build_report = build_from_drawing(drawing, args.reference, **options)
     _relative_sources(rig, out)
     report = validate(rig)

@@ -19,14 +19,18 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from ..errors import MappingError
+from ..errors import LimitError, MappingError
 from ..model import Canvas, Correspondence, Part, Pose, Rig, Shape, Style, boundary_loops
 from .correspond import common_outline, prepare_outline
 from .geometry import triangle_min_angles, triangle_signed_areas
 from .smooth import improve_mesh
 from .triangulate import triangulate_compatible
 
-__all__ = ["BuildOptions", "PartReport", "BuildReport", "build_rig", "build_rig_with_report"]
+__all__ = ["BuildOptions", "PartReport", "BuildReport", "build_rig", "build_rig_with_report", "MAX_OUTLINE_POINTS"]
+
+# outline points per part and pose accepted by the mapping: its compatible simplification costs
+# O(n^2) per round (20 000 points: about 20 s); larger drawings are refused, not computed for hours
+MAX_OUTLINE_POINTS = 20_000
 
 
 @dataclass(slots=True)
@@ -176,10 +180,18 @@ def build_rig_with_report(outlines, positions, markers=None, **options):
     -------
     rig : Rig
     report : BuildReport
+
+    Raises
+    ------
+    LimitError
+        An outline has more than ``max_outline_points`` points (option; default
+        ``MAX_OUTLINE_POINTS``), code ``TOO_MANY_VERTICES``.
     """
     t_start = time.perf_counter()
+    max_points = options.pop("max_outline_points", MAX_OUTLINE_POINTS)
     opts = _sanitize_options(options)
     pose_ids, parts_in, marks, pos = _sanitize_inputs(outlines, positions, markers)
+    _check_outline_sizes(parts_in, max_points)
     ref = opts.reference if opts.reference is not None else pose_ids[0]
     if ref not in pose_ids:
         raise MappingError(f"reference pose {ref!r} is not one of the poses {pose_ids}",
@@ -258,6 +270,17 @@ def _build_part(k, part_id, pose_ids, ref, parts_in, marks, styles, opts):
         flips=int(improve_stats["flips"]),
         seconds={"outline": t1 - t0, "triangulate": t2 - t1, "improve": t3 - t2, "total": t3 - t0})
     return part, rep
+
+
+def _check_outline_sizes(parts_in, max_points):
+    """Refuse outlines the compatible simplification cannot handle in bounded time and memory."""
+    for pose_id, loops in parts_in.items():
+        for k, loop in enumerate(loops):
+            if len(loop) > max_points:
+                raise LimitError(f"pose {pose_id!r} part {k}: outline of {len(loop)} points, over the limit of "
+                                 f"{max_points} (max_outline_points / nwaymorph build --max-outline-points; "
+                                 "or simplify the drawing)", pointer=f"/outlines/{pose_id}/{k}",
+                                 code="TOO_MANY_VERTICES")
 
 
 def _sanitize_options(options) -> BuildOptions:

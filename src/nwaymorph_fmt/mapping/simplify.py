@@ -217,9 +217,18 @@ class _State:
             e_owner = np.concatenate([np.full(len(starts), -1), owner])
             lo_s, hi_s = np.minimum(s0, s1) - self.eps, np.maximum(s0, s1) + self.eps
             lo_e, hi_e = np.minimum(e0, e1), np.maximum(e0, e1)
-            near = ((hi_e[None] >= lo_s[:, None]) & (lo_e[None] <= hi_s[:, None])).all(axis=-1)
-            near &= e_owner[None, :] != owner[:, None]                # a chain never meets itself
-            si, ei = np.nonzero(near)
+            # the (segments x edges) box test in row blocks of about 4 M cells: the full matrix
+            # of a 10**5-point outline would need tens of GB
+            step = max(1, (1 << 22) // max(1, len(e0)))
+            found = []
+            for r in range(0, len(s0), step):
+                rows = slice(r, r + step)
+                near = ((hi_e[None] >= lo_s[rows, None]) & (lo_e[None] <= hi_s[rows, None])).all(axis=-1)
+                near &= e_owner[None, :] != owner[rows, None]          # a chain never meets itself
+                bi, bj = np.nonzero(near)
+                found.append((bi + r, bj))
+            si = np.concatenate([f[0] for f in found])
+            ei = np.concatenate([f[1] for f in found])
             if not len(si):
                 continue
             hits = segment_pairs_meet(s0[si], s1[si], e0[ei], e1[ei], self.eps)
