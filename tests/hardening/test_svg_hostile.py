@@ -146,3 +146,30 @@ def test_mapping_refuses_outlines_over_its_point_limit_in_bounded_memory(tmp_pat
     src.write_bytes(doc(f'<polygon points="{polygon(3000, 400)}"/>'))
     assert main(["build", str(src), "-o", str(out), "--max-outline-points", "1000"]) == 2
     assert "over the limit of 1000" in capsys.readouterr().err and not out.exists()
+
+
+@pytest.mark.parametrize("body, attrs, code", [
+    ("<g>" * 300 + "</g>" * 300, "", "DOCUMENT_TOO_DEEP"),
+    ('<rect id="%s"/>' % ("a" * 20_000_000), "", "XML_NODE_TOO_LARGE"),
+    ('<path d="M0 0%s Z"/>' % (" L1 1" * 2_500_000), "", "XML_NODE_TOO_LARGE"),
+    ("", 'width="1e400" height="-5" viewBox="0 0 nan 1e999"', None),  # the rig's canvas is its own
+])
+def test_rig_svg_reader_refuses_deep_or_huge_xml_and_ignores_the_drawing_size(body, attrs, code, tmp_path,
+                                                                              square_path):
+    from nwaymorph_fmt.io.svg_embed import embed_rig
+
+    import nwaymorph_fmt as nwm
+
+    path = tmp_path / "rig.svg"
+    drawing = embed_rig(f"<svg {NS} {attrs}></svg>".encode(), square_path.read_text(), str(path))
+    path.write_bytes(drawing.replace(b"</svg>", body.encode() + b"</svg>"))
+    if code is None:
+        assert nwm.load(path) == nwm.load(square_path)
+        return
+    with pytest.raises(LimitError) as info:
+        nwm.load(path)
+    assert info.value.code == code and info.value.source == str(path)
+    report = nwm.validate(path)
+    # XML_NODE_TOO_LARGE is not (yet) a validator issue code (docs/validation.md): reported as unreadable
+    assert not report.readable and report.issues[0].code in (code, "FILE_NOT_READABLE")
+    assert "limit" in report.issues[0].message
