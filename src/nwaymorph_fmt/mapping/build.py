@@ -89,7 +89,10 @@ class PartReport:
     steiner : int
         Steiner points the compatible triangulation added (Stage II/III).
     interior_vertices : int
-        All vertices not on the outline (Steiner points plus refinement vertices).
+        All vertices not on the outline (Steiner points plus refinement vertices): the
+        part's ``steiner`` list.
+    boundary_vertices : int
+        Vertices on the mesh boundary: the outline's plus those refinement put on its edges.
     vertices, triangles : int
     min_angle_deg : float
         Smallest triangle angle over all poses, in degrees.
@@ -108,6 +111,7 @@ class PartReport:
     merged_vertices: int
     steiner: int
     interior_vertices: int
+    boundary_vertices: int
     vertices: int
     triangles: int
     min_angle_deg: float
@@ -233,8 +237,12 @@ def _build_part(k, part_id, pose_ids, ref, parts_in, marks, styles, opts):
         raise MappingError(f"part {k}: a triangle is inverted after improvement",
                            code="TRIANGULATION_FAILED")
     loops = boundary_loops(triangles)
-    if len(loops) != 1 or len(loops[0]) != m:
+    outline = loops[0][loops[0] < m] if len(loops) == 1 else np.zeros(0, dtype=np.int64)
+    start = int(np.argmin(outline)) if len(outline) else 0
+    if len(outline) != m or not np.array_equal(np.roll(outline, -start), np.arange(m)):
         raise MappingError(f"part {k}: the mesh boundary is not the outline", code="TRIANGULATION_FAILED")
+    on_boundary = np.zeros(vertices.shape[1], dtype=bool)
+    on_boundary[loops[0]] = True
     shapes = {}
     for p, pid in enumerate(pose_ids):
         src = prepared[p]
@@ -246,12 +254,13 @@ def _build_part(k, part_id, pose_ids, ref, parts_in, marks, styles, opts):
                           markers={pid: list(marker_list) for pid in pose_ids} if marker_list else {},
                           options=opts.recorded())
     part = Part(id=part_id, triangles=triangles, shapes=shapes, draw_order=k, boundary=loops,
-                steiner=np.arange(m, vertices.shape[1]), correspondence=corr)
+                steiner=np.flatnonzero(~on_boundary), correspondence=corr)
     rep = PartReport(
         part_id=part_id,
         input_points={pid: int(len(np.asarray(parts_in[pid][k]))) for pid in pose_ids},
         outline_vertices=m, merged_vertices=common.union_count, steiner=tri.steiner,
-        interior_vertices=int(vertices.shape[1] - m), vertices=int(vertices.shape[1]),
+        interior_vertices=int((~on_boundary).sum()), boundary_vertices=int(on_boundary.sum()),
+        vertices=int(vertices.shape[1]),
         triangles=int(len(triangles)),
         min_angle_deg=float(np.degrees(triangle_min_angles(vertices, triangles).min())),
         max_outline_error=float(common.max_error.max()), splits=dict(tri.splits),

@@ -9,10 +9,10 @@ uses it: the N meshes share one connectivity and each pose has its own vertex po
   neighbours; a move is kept only if no incident triangle inverts and the smallest incident angle
   in that pose does not shrink. Vertices are moved by colour classes (no two neighbours move
   together), so each check is exact, all classes vectorised.
-* :func:`refine_to_area` splits triangles whose area exceeds ``max_area`` in some pose: at the
-  midpoint of their longest interior edge, or at their centroid when that edge is on the
-  boundary. Both split points lie inside their triangles in every pose, so nothing inverts and
-  the boundary is unchanged; flips and smoothing follow each pass.
+* :func:`refine_to_area` bisects triangles whose area exceeds ``max_area`` in some pose at the
+  midpoint of their longest edge (with the neighbour across it). Midpoints lie on straight
+  edges in every pose, so nothing inverts and the outline keeps its geometry (a bisected
+  outline edge gains a vertex on it); flips and smoothing follow.
 
 Boundary vertices never move. None of the operations can invert a triangle.
 """
@@ -36,16 +36,32 @@ def boundary_mask(triangles, vertex_count):
     return mask
 
 
-def _pair_quality(vertices, tris):
-    """Smallest angle over all poses of triangles ``tris`` (k, 3); -1 if one is not positive."""
-    area = triangle_signed_areas(vertices, tris)
-    if not (area > 0).all():
-        return -1.0
-    return float(triangle_min_angles(vertices, tris).min())
+def _half_edges(t, nv):
+    """Interior edges as (t1, t2, a, b, c, d): t1 holds a -> b with third vertex c, t2 holds
+    b -> a with third vertex d."""
+    k = len(t)
+    tri_id = np.tile(np.arange(k), 3)
+    a = np.concatenate([t[:, 0], t[:, 1], t[:, 2]])
+    b = np.concatenate([t[:, 1], t[:, 2], t[:, 0]])
+    c = np.concatenate([t[:, 2], t[:, 0], t[:, 1]])
+    key = a * nv + b
+    order = np.argsort(key)
+    skey = key[order]
+    twin_key = b * nv + a
+    pos = np.clip(np.searchsorted(skey, twin_key), 0, len(skey) - 1)
+    has_twin = skey[pos] == twin_key
+    sel = np.flatnonzero(has_twin & (a < b))
+    twin = order[pos[sel]]
+    return tri_id[sel], tri_id[twin], a[sel], b[sel], c[sel], c[twin]
 
 
-def flip_edges(vertices, triangles, max_sweeps=8, min_gain=1e-9):
+def flip_edges(vertices, triangles, max_sweeps=12, min_gain=1e-9):
     """Flip interior edges to raise the smallest angle in all poses at once.
+
+    Each sweep evaluates every interior edge at once: the flip of edge ``(a, b)`` shared by
+    ``(a, b, c)`` and ``(b, a, d)`` into ``(a, d, c)``, ``(d, b, c)`` is allowed if both new
+    triangles are positive in every pose, and wanted if the smallest angle of the pair, over
+    all poses, grows; wanted flips are applied largest gain first, one per triangle per sweep.
 
     Parameters
     ----------
@@ -62,46 +78,35 @@ def flip_edges(vertices, triangles, max_sweeps=8, min_gain=1e-9):
     flips : int
     """
     v = np.asarray(vertices, dtype=np.float64)
-    tri = [list(map(int, t)) for t in np.asarray(triangles, dtype=np.int64).reshape(-1, 3)]
-    edge_tris: dict[tuple[int, int], list[int]] = {}
-    for k, t in enumerate(tri):
-        for a, b in ((t[0], t[1]), (t[1], t[2]), (t[2], t[0])):
-            edge_tris.setdefault((min(a, b), max(a, b)), []).append(k)
+    t = np.array(triangles, dtype=np.int64).reshape(-1, 3)
+    nv = v.shape[1]
     flips = 0
     for _ in range(max_sweeps):
-        changed = 0
-        for key in list(edge_tris):
-            owners = edge_tris.get(key)
-            if owners is None or len(owners) != 2:
-                continue
-            k1, k2 = owners
-            t1, t2 = tri[k1], tri[k2]
-            a, b = _directed_edge(t1, key)            # t1 has a -> b
-            c = _third(t1, a, b)
-            d = _third(t2, a, b)
-            old = _pair_quality(v, np.array([t1, t2]))
-            new_tris = np.array([[a, d, c], [d, b, c]])
-            new = _pair_quality(v, new_tris)
-            if new <= old + min_gain:
-                continue
-            tri[k1], tri[k2] = [a, d, c], [d, b, c]
-            del edge_tris[key]
-            edge_tris[(min(c, d), max(c, d))] = [k1, k2]
-            # edges (b, c) moved from t1 to t2, and (a, d) from t2 to t1
-            _replace(edge_tris, (b, c), k1, k2)
-            _replace(edge_tris, (a, d), k2, k1)
-            changed += 1
-        flips += changed
-        if not changed:
+        q_tri = triangle_min_angles(v, t).min(axis=0)
+        t1, t2, a, b, c, d = _half_edges(t, nv)
+        if not len(t1):
             break
-    return np.array(tri, dtype=np.int64).reshape(-1, 3), flips
-
-
-def _directed_edge(t, key):
-    for a, b in ((t[0], t[1]), (t[1], t[2]), (t[2], t[0])):
-        if (min(a, b), max(a, b)) == key:
-            return a, b
-    raise KeyError(key)
+        old = np.minimum(q_tri[t1], q_tri[t2])
+        n1 = np.stack([a, d, c], axis=1)
+        n2 = np.stack([d, b, c], axis=1)
+        positive = (triangle_signed_areas(v, n1) > 0).all(axis=0) & \
+                   (triangle_signed_areas(v, n2) > 0).all(axis=0)
+        new = np.minimum(triangle_min_angles(v, n1).min(axis=0),
+                         triangle_min_angles(v, n2).min(axis=0))
+        gain = np.where(positive, new - old, -np.inf)
+        cand = np.flatnonzero(gain > min_gain)
+        if not len(cand):
+            break
+        cand = cand[np.argsort(-gain[cand], kind="stable")]
+        used = np.zeros(len(t), dtype=bool)
+        for e in cand.tolist():
+            if used[t1[e]] or used[t2[e]]:
+                continue
+            used[t1[e]] = used[t2[e]] = True
+            t[t1[e]] = n1[e]
+            t[t2[e]] = n2[e]
+            flips += 1
+    return t, flips
 
 
 def _third(t, a, b):
@@ -109,11 +114,6 @@ def _third(t, a, b):
         if x != a and x != b:
             return x
     raise ValueError("degenerate triangle")
-
-
-def _replace(edge_tris, edge, old, new):
-    owners = edge_tris[(min(edge), max(edge))]
-    owners[owners.index(old)] = new
 
 
 def _vertex_triangles(triangles, vertex_count):
@@ -206,16 +206,15 @@ def _incident_quality(pos, t, inc, start, tri_of, nv):
     return q
 
 
-def refine_to_area(vertices, triangles, max_area, boundary):
-    """One pass of compatible splits of the triangles larger than ``max_area`` in some pose.
+def refine_to_area(vertices, triangles, max_area):
+    """One pass of compatible longest-edge bisection of triangles larger than ``max_area``.
 
     Parameters
     ----------
     vertices : (N, V, 2) array_like
     triangles : (T, 3) int array_like
     max_area : float
-    boundary : (V,) bool array_like
-        Boundary vertices (their edges are never split).
+        Largest wanted area, in every pose.
 
     Returns
     -------
@@ -223,6 +222,13 @@ def refine_to_area(vertices, triangles, max_area, boundary):
     triangles : (T', 3) int64 ndarray
     added : int
         Vertices added in this pass (0 when every triangle is small enough).
+
+    Notes
+    -----
+    The longest edge (over all poses) of each too-large triangle is split at its midpoint in
+    every pose, with the neighbour across it (if any); midpoints lie on straight edges, so no
+    triangle inverts and a split boundary edge keeps the outline's geometry. Triangles are
+    taken largest first, each at most once per pass.
     """
     v = np.asarray(vertices, dtype=np.float64)
     t = np.asarray(triangles, dtype=np.int64).reshape(-1, 3)
@@ -231,43 +237,40 @@ def refine_to_area(vertices, triangles, max_area, boundary):
     if not len(big):
         return v, t, 0
     big = big[np.argsort(-area[big], kind="stable")]
-    edge_owner: dict[tuple[int, int], list[int]] = {}
-    for k, tr in enumerate(t.tolist()):
-        for a, b in ((tr[0], tr[1]), (tr[1], tr[2]), (tr[2], tr[0])):
-            edge_owner.setdefault((min(a, b), max(a, b)), []).append(k)
+    nv = v.shape[1]
+    t1, t2, ea, eb, _, _ = _half_edges(t, nv)
+    across = {}
+    for x, y, k1, k2 in zip(ea.tolist(), eb.tolist(), t1.tolist(), t2.tolist()):
+        across[(x, y)] = k2
+        across[(y, x)] = k1
     used = np.zeros(len(t), dtype=bool)
     tri = t.tolist()
-    new_pts = []
+    mids = []
     for k in big.tolist():
         if used[k]:
             continue
-        a, b, c = tri[k]
-        edges = [(a, b, c), (b, c, a), (c, a, b)]
+        p, q, r = tri[k]
+        edges = [(p, q, r), (q, r, p), (r, p, q)]
         lengths = [np.hypot(*(v[:, y] - v[:, x]).T).max() for x, y, _ in edges]
         x, y, z = edges[int(np.argmax(lengths))]
-        owners = edge_owner[(min(x, y), max(x, y))]
-        nid = v.shape[1] + len(new_pts)
-        if len(owners) == 2 and not used[owners[0]] and not used[owners[1]]:
-            other = owners[0] if owners[1] == k else owners[1]
+        other = across.get((x, y))
+        if other is not None and used[other]:
+            continue
+        nid = nv + len(mids)
+        mids.append(0.5 * (v[:, x] + v[:, y]))
+        tri[k] = [x, nid, z]
+        tri.append([nid, y, z])
+        used[k] = True
+        if other is not None:
             w = _third(tri[other], x, y)
-            new_pts.append(0.5 * (v[:, x] + v[:, y]))
-            # triangle k = (x, y, z) and other = (y, x, w)
-            tri[k] = [x, nid, z]
-            tri[other] = [nid, x, w]
-            tri.append([nid, y, z])
-            tri.append([y, nid, w])
-            used[[k, other]] = True
-        else:
-            new_pts.append((v[:, a] + v[:, b] + v[:, c]) / 3.0)
-            tri[k] = [a, b, nid]
-            tri.append([b, c, nid])
-            tri.append([c, a, nid])
-            used[k] = True
+            tri[other] = [y, nid, w]
+            tri.append([nid, x, w])
+            used[other] = True
         used = np.concatenate([used, np.ones(len(tri) - len(used), dtype=bool)])
-    if not new_pts:
+    if not mids:
         return v, t, 0
-    v = np.concatenate([v, np.stack(new_pts, axis=1)], axis=1)
-    return v, np.array(tri, dtype=np.int64), len(new_pts)
+    v = np.concatenate([v, np.stack(mids, axis=1)], axis=1)
+    return v, np.array(tri, dtype=np.int64), len(mids)
 
 
 def improve_mesh(vertices, triangles, *, max_area=None, iterations=10, max_vertices=200_000):
@@ -306,13 +309,18 @@ def improve_mesh(vertices, triangles, *, max_area=None, iterations=10, max_verti
 
     v, t = polish(v, t)
     if max_area is not None:
-        boundary = boundary_mask(t, v.shape[1])
-        while v.shape[1] < max_vertices:
-            v, t, added = refine_to_area(v, t, max_area, boundary)
-            if not added:
+        # bisect until every triangle is small enough, then polish; smoothing may grow a
+        # triangle again, hence a few outer rounds
+        for _ in range(8):
+            grew = 0
+            while v.shape[1] < max_vertices:
+                v, t, added = refine_to_area(v, t, max_area)
+                if not added:
+                    break
+                grew += added
+                stats["passes"] += 1
+            stats["refined"] += grew
+            if not grew:
                 break
-            boundary = np.concatenate([boundary, np.zeros(added, dtype=bool)])
-            stats["refined"] += added
-            stats["passes"] += 1
             v, t = polish(v, t)
     return v, t, stats
