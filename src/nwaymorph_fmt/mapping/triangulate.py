@@ -32,8 +32,8 @@ from scipy.sparse.csgraph import shortest_path
 
 from ..errors import MappingError
 from .geometry import (
-    cross2, diagonals_inside_polygon, scale_eps, segment_pairs_meet, segments_inside_polygon,
-    triangle_signed_areas,
+    cross2, diagonals_inside_polygon, polygon_is_simple, scale_eps, segment_pairs_meet,
+    segments_inside_polygon, signed_area, triangle_signed_areas,
 )
 
 __all__ = ["CompatibleTriangulation", "triangulate_compatible"]
@@ -287,6 +287,10 @@ def triangulate_compatible(positions, *, max_steiner=None):
     if pos.ndim != 3 or pos.shape[2] != 2 or pos.shape[1] < 3:
         raise MappingError(f"positions must be (N, M >= 3, 2), got {pos.shape}", code="BAD_OUTLINE")
     m = pos.shape[1]
+    for p in range(pos.shape[0]):
+        if not (signed_area(pos[p]) > 0 and polygon_is_simple(pos[p])):
+            raise MappingError(f"polygon {p} is not simple and positively oriented",
+                               code="BAD_OUTLINE")
     builder = _Builder(pos, 4 * m + 16 if max_steiner is None else int(max_steiner))
     vertices, triangles = builder.run()
     areas = triangle_signed_areas(vertices, triangles)
