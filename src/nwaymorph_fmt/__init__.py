@@ -14,16 +14,24 @@ __version__ = "0.1.0"
 
 from .errors import *  # noqa: F401,F403
 from .errors import __all__ as _error_names
+from .io import load, loads, save
+from .io import dumps_rig as dumps
+from .validate import validate
 from .mapping import build_rig
 from .model import (
     Correspondence, Deformation, Domain, Image, Part, Path, PathKey, Pose, PoseSource, PoseSpace,
     Rig, Shape, Style, Texture, rig_from_meshes,
 )
+from .solve.interpolator import Interpolator
+from .formats.export import export
+from .anim import Clip, bake
 
 __all__ = [
-    "__version__",
+    "__version__", "load", "loads", "save", "dumps", "validate",
     "build_rig",
     "Correspondence", "Deformation", "Domain", "Image", "Part", "Path", "PathKey", "Pose",
     "PoseSource", "PoseSpace", "Rig", "Shape", "Style", "Texture", "rig_from_meshes",
     *_error_names,
+    "Interpolator",
+    "export", "Clip", "bake",
 ]

@@ -9,6 +9,16 @@ from nwaymorph_fmt.errors import MappingError
 from nwaymorph_fmt.mapping import build_rig_with_report
 
 from .checks import check_part
+
+
+def _assert_valid(rig, thin_allowed=True):
+    """The lead's validator accepts the rig (no errors; the only warnings allowed are thin
+    triangles, and none where ``thin_allowed`` is false), and it survives a JSON round trip."""
+    report = nwm.validate(rig)
+    assert report.ok, report.as_dict()
+    codes = {w.code for w in report.warnings}
+    assert codes <= ({"TRIANGLE_NEAR_DEGENERATE"} if thin_allowed else set()), report.as_dict()
+    assert nwm.loads(nwm.dumps(rig)) == rig
 from .shapes import bent_strip, bird, character, curled_strip, star
 
 CURLS = [0.0, 1.5 * np.pi, -1.5 * np.pi, 0.0, np.pi, -np.pi, 1.75 * np.pi, -1.75 * np.pi]
@@ -35,20 +45,20 @@ def _bird(i, n):
     return bird(i, center=(200.0 * i, 0.0))
 
 
-# (name, generator, N, use markers, Steiner upper bound)
+# (name, generator, N, use markers, Steiner upper bound, thin triangles (< 1 degree) allowed)
 CASES = [
-    ("star", _star, 2, True, 0),
-    ("star", _star, 5, True, 2),
-    ("star", _star, 8, False, 4),
-    ("lbend", _lbend, 2, True, 2),
-    ("lbend", _lbend, 5, True, 4),
-    ("lbend", _lbend, 8, False, 6),
-    ("snake", _snake, 3, True, 4),
-    ("snake", _snake, 8, True, 8),
-    ("character", _character, 4, True, 6),
-    ("character", _character, 6, False, 8),
-    ("bird", _bird, 4, True, 6),
-    ("bird", _bird, 7, True, 8),
+    ("star", _star, 2, True, 0, False),
+    ("star", _star, 5, True, 2, False),
+    ("star", _star, 8, False, 4, False),
+    ("lbend", _lbend, 2, True, 2, False),
+    ("lbend", _lbend, 5, True, 4, False),
+    ("lbend", _lbend, 8, False, 6, True),
+    ("snake", _snake, 3, True, 4, False),
+    ("snake", _snake, 8, True, 8, True),
+    ("character", _character, 4, True, 6, True),
+    ("character", _character, 6, False, 8, True),
+    ("bird", _bird, 4, True, 6, True),
+    ("bird", _bird, 7, True, 8, True),
 ]
 
 
@@ -63,14 +73,15 @@ def _inputs(gen, n):
     return outlines, markers, positions
 
 
-@pytest.mark.parametrize("name,gen,n,use_markers,bound", CASES,
+@pytest.mark.parametrize("name,gen,n,use_markers,bound,thin", CASES,
                          ids=[f"{c[0]}-N{c[2]}{'-markers' if c[3] else ''}" for c in CASES])
-def test_build_valid_rig(name, gen, n, use_markers, bound):
+def test_build_valid_rig(name, gen, n, use_markers, bound, thin):
     outlines, markers, positions = _inputs(gen, n)
     rig, report = build_rig_with_report(outlines, positions, markers if use_markers else None,
                                         tolerance=1.0)
     assert rig.pose_ids == list(outlines)
     assert [p.position for p in rig.poses] == [tuple(map(float, positions[p])) for p in outlines]
+    _assert_valid(rig, thin)
     (part,) = rig.parts
     check_part(part, outlines, 1.0, markers if use_markers else None)
     rep = report.parts[0]
@@ -85,6 +96,7 @@ def test_build_valid_rig(name, gen, n, use_markers, bound):
 def test_refinement_gives_interior_vertices_and_bounded_areas():
     outlines, markers, positions = _inputs(_lbend, 3)
     rig, report = build_rig_with_report(outlines, positions, markers, max_area=150.0)
+    _assert_valid(rig)
     (part,) = rig.parts
     check_part(part, outlines, 1.0, markers)
     rep = report.parts[0]
@@ -114,6 +126,7 @@ def test_several_parts_and_styles():
     rig = nwm.build_rig({"a": [s0, b0], "b": [s1, b1]}, {"a": (0, 0), "b": (1, 0)},
                         {"a": [m0, []], "b": [m1, []]}, part_ids=["star", "arm"],
                         styles={"a": red, "b": [red, nwm.Style()]}, reference="b")
+    _assert_valid(rig)
     assert [p.id for p in rig.parts] == ["star", "arm"]
     assert [p.draw_order for p in rig.parts] == [0, 1]
     check_part(rig.part("star"), {"a": s0, "b": s1}, 1.0, {"a": m0, "b": m1})
@@ -135,6 +148,7 @@ def test_orientation_and_point_count_may_differ():
 def test_single_pose_rig():
     a, ma = star(5, 100, 40, 0.0, (0, 0), 180)
     rig = nwm.build_rig({"only": a}, {"only": (0, 0)}, max_area=400.0)
+    _assert_valid(rig)
     check_part(rig.parts[0], {"only": a}, 1.0)
 
 

@@ -226,25 +226,30 @@ class _State:
             ok[owner[si[hits]]] = False
         return ok
 
+    def _nearest_param(self, i, pu, pw, point):
+        """Parameter in (pu, pw) of the point of original polyline ``i`` nearest to ``point``."""
+        n = self.n[i]
+        if pw <= pu:
+            pw += n
+        ks = np.arange(int(np.floor(pu)), int(np.ceil(pw)))
+        a, b = self.orig[i][ks % n], self.orig[i][(ks + 1) % n]
+        d = b - a
+        t = np.clip(np.sum((point - a) * d, axis=1) / np.maximum(np.sum(d * d, axis=1), 1e-300), 0, 1)
+        x = np.clip(ks + t, pu, pw)
+        dist = np.hypot(*(a + t[:, None] * d - point).T)
+        best = float(x[int(np.argmin(dist))])
+        margin = 1e-6 * (pw - pu)
+        return float(np.mod(np.clip(best, pu + margin, pw - margin), n))
+
     def apply(self, a, survivor, new):
         b = self.nxt[a]
         gone = b if survivor == a else a
         u, w = self.prv[a], self.nxt[b]
         self.pos[:, survivor] = new
-        # the survivor's parameter follows its new position: the covered original point
-        # nearest to it (strictly between the neighbours' parameters, so the order holds)
+        # the survivor's parameter follows its new position: that of the nearest point of the
+        # original polyline between the neighbours' parameters (kept strictly between them)
         for i in range(self.pos.shape[0]):
-            n = self.n[i]
-            pu, pw = self.par[i, u], self.par[i, w]
-            span = pw - pu if pw > pu else pw + n - pu
-            lo = int(np.floor(pu)) + 1
-            hi = int(np.ceil(pu + span)) - 1
-            if hi < lo:
-                continue
-            idx = np.arange(lo, hi + 1)
-            pts = self.orig[i][idx % n]
-            k = int(np.argmin(np.hypot(*(pts - new[i]).T)))
-            self.par[i, survivor] = float(idx[k] % n)
+            self.par[i, survivor] = self._nearest_param(i, self.par[i, u], self.par[i, w], new[i])
         self.alive[gone] = False
         self.count -= 1
         if gone == b:
