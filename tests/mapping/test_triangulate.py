@@ -79,3 +79,12 @@ def test_flips_and_smoothing_never_invert_and_keep_the_boundary():
     t2, _ = flip_edges(v2, tr)
     for p in range(2):
         assert (signed_areas(v2[p], t2) > 0).all()
+
+
+def test_kernel_point_is_the_chebyshev_centre():
+    from nwaymorph_fmt.mapping.triangulate import _kernel_point
+    sq = np.array([[0, 0], [4, 0], [4, 2], [0, 2.0]])
+    np.testing.assert_allclose(_kernel_point(sq)[1], 1.0, atol=1e-9)
+    # a comb with two deep notches has an empty kernel
+    comb = np.array([[0, 0], [5, 0], [5, 4], [4, 4], [4, 1], [1, 1], [1, 4], [0, 4.0]])
+    assert _kernel_point(comb) is None

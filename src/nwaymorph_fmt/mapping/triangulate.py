@@ -17,6 +17,10 @@ until only triangles remain.
   turn, at decreasing distances until both links are inside), and poses with shorter paths get
   extra points on their longest links so every pose has the same number.
 
+* **Fallback**: when no link path of fewer than two Steiner points exists, a sub-polygon whose
+  kernel is non-empty in every pose is finished by a fan around one Steiner point (the
+  Chebyshev centre of each kernel, a small linear program).
+
 The shortest link path through polygon vertices can be longer than the true minimum-link path
 through the interior, so a pair may get more Steiner points than strictly needed; the result is
 still a valid compatible triangulation.
@@ -27,6 +31,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.optimize import linprog
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import shortest_path
 
@@ -54,7 +59,8 @@ class CompatibleTriangulation:
     steiner : int
         Number of Steiner points added (``V - M``).
     splits : dict
-        How many splits each stage made: ``{"diagonal": ..., "link": ...}``.
+        How many splits each stage made: ``{"diagonal": ..., "link": ..., "fan": ...}``
+        (``fan``: a sub-polygon finished by one Steiner point in all its kernels).
     """
 
     vertices: np.ndarray
@@ -70,7 +76,7 @@ class _Builder:
         self.m0 = positions.shape[1]
         self.extra = [[] for _ in range(self.n_poses)]     # Steiner positions per pose
         self.triangles = []
-        self.splits = {"diagonal": 0, "link": 0}
+        self.splits = {"diagonal": 0, "link": 0, "fan": 0}
         self.max_steiner = max_steiner
         self.eps = [scale_eps(p) for p in self.pos]
 
@@ -225,6 +231,16 @@ class _Builder:
                 self.splits["diagonal"] += 1
             else:
                 found = self.find_link_path(poly, polys)
+                if found is None or len(found[2][0]) >= 2:
+                    # one Steiner point seeing the whole sub-polygon in every pose (a point of
+                    # every kernel) finishes it with a fan, cheaper than a longer link path
+                    centre = [_kernel_point(q) for q in polys]
+                    if all(c is not None for c in centre):
+                        (hub,) = self.add_steiner([c[None] for c in centre])
+                        self.triangles.extend([poly[k], poly[(k + 1) % len(poly)], hub]
+                                              for k in range(len(poly)))
+                        self.splits["fan"] += 1
+                        continue
                 if found is None:
                     raise MappingError(
                         f"no compatible split found for a sub-polygon of {len(poly)} vertices",
@@ -239,6 +255,25 @@ class _Builder:
         v = np.stack([self.coords(p, np.arange(self.m0 + len(self.extra[0])))
                       for p in range(self.n_poses)])
         return v, np.array(self.triangles, dtype=np.int64).reshape(-1, 3)
+
+
+def _kernel_point(poly):
+    """Chebyshev centre of a polygon's kernel (the points seeing all of it), or None if empty.
+
+    Linear program: maximise r subject to every edge's line having the point on its inner
+    (left) side at distance at least r.
+    """
+    d = np.roll(poly, -1, axis=0) - poly
+    length = np.hypot(d[:, 0], d[:, 1])
+    # cross(d, x - a) >= r |d|  <=>  d_y x - d_x y + r |d| <= d_y a_x - d_x a_y
+    a_ub = np.column_stack([d[:, 1], -d[:, 0], length])
+    b_ub = d[:, 1] * poly[:, 0] - d[:, 0] * poly[:, 1]
+    lo, hi = poly.min(axis=0), poly.max(axis=0)
+    res = linprog([0.0, 0.0, -1.0], A_ub=a_ub, b_ub=b_ub,
+                  bounds=[(lo[0], hi[0]), (lo[1], hi[1]), (0.0, None)], method="highs")
+    if not res.success or res.x[2] <= 1e-6 * float(np.hypot(*(hi - lo))):
+        return None
+    return np.asarray(res.x[:2], dtype=np.float64)
 
 
 def _pad_chain(pts, count):
