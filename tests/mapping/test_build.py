@@ -171,6 +171,8 @@ def test_single_pose_rig():
     ({"a": star()[0]}, {"a": (0, 0)}, None, {"max_area": 0}, "BAD_OPTION"),
     ({"a": star()[0]}, {"a": (0, 0)}, None, {"colour": 1}, "BAD_OPTION"),
     ({"a": star()[0]}, {"a": (0, 0)}, None, {"reference": "zz"}, "UNKNOWN_POSE"),
+    ({"a": {"outer": star()[0], "holes": [star(5, 10, 5)[0]]}}, {"a": (0, 0)}, None, {},
+     "HOLES_UNSUPPORTED"),
 ])
 def test_bad_input_raises_located_mapping_error(outlines, positions, markers, options, code):
     with pytest.raises(MappingError) as info:

@@ -309,6 +309,10 @@ def _sanitize_inputs(outlines, positions, markers):
         raise MappingError("pose ids must be unique strings", code="BAD_OUTLINE")
     parts_in = {}
     for pid, value in zip(pose_ids, outlines.values()):
+        if isinstance(value, dict) or (isinstance(value, (list, tuple)) and any(isinstance(v, dict) for v in value)):
+            raise MappingError(f"pose {pid!r}: outlines with holes are not supported; give the "
+                               "outer outline only, or cut the ring open into a simple outline",
+                               code="HOLES_UNSUPPORTED", pointer=f"/outlines/{pid}")
         if _is_single_outline(value):
             parts_in[pid] = [value]
         elif isinstance(value, (list, tuple)) and value:
