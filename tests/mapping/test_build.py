@@ -52,13 +52,13 @@ CASES = [
     ("star", _star, 8, False, 4, False),
     ("lbend", _lbend, 2, True, 2, False),
     ("lbend", _lbend, 5, True, 4, False),
-    ("lbend", _lbend, 8, False, 6, True),
+    ("lbend", _lbend, 8, False, 6, False),
     ("snake", _snake, 3, True, 4, False),
-    ("snake", _snake, 8, True, 8, True),
-    ("character", _character, 4, True, 6, True),
-    ("character", _character, 6, False, 8, True),
-    ("bird", _bird, 4, True, 6, True),
-    ("bird", _bird, 7, True, 8, True),
+    ("snake", _snake, 8, True, 8, False),
+    ("character", _character, 4, True, 6, False),
+    ("character", _character, 6, False, 8, False),
+    ("bird", _bird, 4, True, 6, False),
+    ("bird", _bird, 7, True, 8, False),
 ]
 
 
@@ -86,11 +86,11 @@ def test_build_valid_rig(name, gen, n, use_markers, bound, thin):
     check_part(part, outlines, 1.0, markers if use_markers else None)
     rep = report.parts[0]
     assert rep.steiner <= bound, f"{rep.steiner} Steiner points (bound {bound})"
-    assert rep.steiner == len(part.steiner)          # no refinement asked: only Steiner points
+    assert len(part.steiner) == rep.interior_vertices >= rep.steiner
     assert rep.max_outline_error <= 1.0
     assert part.correspondence.method == "compatible_triangulation"
     assert part.correspondence.reference_pose == "pose0"
-    assert rep.min_angle_deg > 0
+    assert rep.min_angle_deg >= (0.0 if thin else 1.0)
 
 
 def test_refinement_gives_interior_vertices_and_bounded_areas():
@@ -107,6 +107,15 @@ def test_refinement_gives_interior_vertices_and_bounded_areas():
         area = 0.5 * ((b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0]))
         assert area.max() <= 150.0 + 1e-9
     assert part.correspondence.options["max_area"] == 150.0
+
+
+def test_thin_triangle_refinement_can_be_switched_off():
+    outlines, markers, positions = _inputs(_bird, 4)
+    plain = build_rig_with_report(outlines, positions, markers, min_angle=0)[1].parts[0]
+    lifted = build_rig_with_report(outlines, positions, markers)[1].parts[0]
+    assert plain.interior_vertices == plain.steiner
+    assert plain.min_angle_deg < 1.0 <= lifted.min_angle_deg
+    assert lifted.interior_vertices > plain.interior_vertices
 
 
 def test_tolerance_trades_vertices_for_accuracy():
@@ -170,6 +179,7 @@ def test_single_pose_rig():
     ({"a": star()[0]}, {"a": (0, 0)}, None, {"tolerance": -1}, "BAD_OPTION"),
     ({"a": star()[0]}, {"a": (0, 0)}, None, {"max_area": 0}, "BAD_OPTION"),
     ({"a": star()[0]}, {"a": (0, 0)}, None, {"colour": 1}, "BAD_OPTION"),
+    ({"a": star()[0]}, {"a": (0, 0)}, None, {"min_angle": 75}, "BAD_OPTION"),
     ({"a": star()[0]}, {"a": (0, 0)}, None, {"reference": "zz"}, "UNKNOWN_POSE"),
     ({"a": {"outer": star()[0], "holes": [star(5, 10, 5)[0]]}}, {"a": (0, 0)}, None, {},
      "HOLES_UNSUPPORTED"),

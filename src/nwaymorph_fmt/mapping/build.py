@@ -55,6 +55,10 @@ class BuildOptions:
     max_steiner : int or None
         Give up beyond this many triangulation Steiner points per part (default 4 M + 16 for
         an outline of M simplified vertices).
+    min_angle : float
+        Degrees: triangles thinner than this in some pose are bisected (a few passes, adding
+        interior vertices) to lift the smallest angle; 0 disables. Default 1.0, the
+        validator's near-degenerate threshold.
     """
 
     reference: str | None = None
@@ -65,12 +69,13 @@ class BuildOptions:
     refine_matching: bool = True
     smooth_iterations: int = 10
     max_steiner: int | None = None
+    min_angle: float = 1.0
 
     def recorded(self) -> dict:
         """The options worth storing in the rig's correspondence (JSON-compatible)."""
         return {"tolerance": self.tolerance, "max_area": self.max_area,
                 "refine_matching": self.refine_matching,
-                "smooth_iterations": self.smooth_iterations}
+                "smooth_iterations": self.smooth_iterations, "min_angle": self.min_angle}
 
 
 @dataclass(slots=True)
@@ -230,7 +235,8 @@ def _build_part(k, part_id, pose_ids, ref, parts_in, marks, styles, opts):
     tri = triangulate_compatible(common.positions, max_steiner=opts.max_steiner)
     t2 = time.perf_counter()
     vertices, triangles, improve_stats = improve_mesh(
-        tri.vertices, tri.triangles, max_area=opts.max_area, iterations=opts.smooth_iterations)
+        tri.vertices, tri.triangles, max_area=opts.max_area, min_angle=opts.min_angle,
+        iterations=opts.smooth_iterations)
     t3 = time.perf_counter()
     area = triangle_signed_areas(vertices, triangles)
     if not (area > 0).all():                         # guaranteed by construction; checked anyway
@@ -287,6 +293,10 @@ def _sanitize_options(options) -> BuildOptions:
             raise MappingError(f"max_area must be a positive number, got {opts.max_area!r}",
                                code="BAD_OPTION")
         opts.max_area = float(opts.max_area)
+    if not (isinstance(opts.min_angle, (int, float)) and 0 <= opts.min_angle < 60):
+        raise MappingError(f"min_angle must be in [0, 60) degrees, got {opts.min_angle!r}",
+                           code="BAD_OPTION")
+    opts.min_angle = float(opts.min_angle)
     if not isinstance(opts.smooth_iterations, int) or opts.smooth_iterations < 0:
         raise MappingError("smooth_iterations must be a non-negative integer", code="BAD_OPTION")
     return opts

@@ -23,7 +23,8 @@ import numpy as np
 
 from .geometry import triangle_min_angles, triangle_signed_areas
 
-__all__ = ["flip_edges", "smooth_vertices", "refine_to_area", "improve_mesh", "boundary_mask"]
+__all__ = ["flip_edges", "smooth_vertices", "refine_to_area", "refine_thin", "bisect_longest_edges",
+           "improve_mesh", "boundary_mask"]
 
 
 def boundary_mask(triangles, vertex_count):
@@ -234,9 +235,46 @@ def refine_to_area(vertices, triangles, max_area):
     t = np.asarray(triangles, dtype=np.int64).reshape(-1, 3)
     area = 0.5 * triangle_signed_areas(v, t).max(axis=0)
     big = np.flatnonzero(area > max_area)
+    return bisect_longest_edges(v, t, big[np.argsort(-area[big], kind="stable")])
+
+
+def refine_thin(vertices, triangles, min_angle):
+    """One pass of compatible longest-edge bisection of triangles thinner than ``min_angle``.
+
+    A thin triangle opposite a short outline edge gets a vertex halfway along its long side,
+    which flips and smoothing then move towards the short edge.
+
+    Parameters
+    ----------
+    vertices : (N, V, 2) array_like
+    triangles : (T, 3) int array_like
+    min_angle : float
+        Radians; triangles whose smallest angle in some pose is below it are bisected,
+        thinnest first.
+
+    Returns
+    -------
+    vertices, triangles, added
+        As :func:`refine_to_area`.
+    """
+    v = np.asarray(vertices, dtype=np.float64)
+    t = np.asarray(triangles, dtype=np.int64).reshape(-1, 3)
+    angle = triangle_min_angles(v, t).min(axis=0)
+    thin = np.flatnonzero(angle < min_angle)
+    return bisect_longest_edges(v, t, thin[np.argsort(angle[thin], kind="stable")])
+
+
+def bisect_longest_edges(vertices, triangles, selected):
+    """Bisect the longest edge (over all poses) of each selected triangle, in order.
+
+    Each triangle is split at most once per call; a triangle whose neighbour across the edge
+    was already split is skipped. Returns (vertices, triangles, added).
+    """
+    v = np.asarray(vertices, dtype=np.float64)
+    t = np.asarray(triangles, dtype=np.int64).reshape(-1, 3)
+    big = np.asarray(selected, dtype=np.int64)
     if not len(big):
         return v, t, 0
-    big = big[np.argsort(-area[big], kind="stable")]
     nv = v.shape[1]
     t1, t2, ea, eb, _, _ = _half_edges(t, nv)
     across = {}
@@ -273,8 +311,9 @@ def refine_to_area(vertices, triangles, max_area):
     return v, np.array(tri, dtype=np.int64), len(mids)
 
 
-def improve_mesh(vertices, triangles, *, max_area=None, iterations=10, max_vertices=200_000):
-    """Flips and smoothing, then optional refinement to ``max_area`` with flips and smoothing.
+def improve_mesh(vertices, triangles, *, max_area=None, min_angle=None, iterations=10,
+                 max_vertices=200_000):
+    """Flips and smoothing, then optional refinement with flips and smoothing after each pass.
 
     Parameters
     ----------
@@ -282,6 +321,9 @@ def improve_mesh(vertices, triangles, *, max_area=None, iterations=10, max_verti
     triangles : (T, 3) int array_like
     max_area : float, optional
         Largest triangle area wanted in every pose (``None``: no refinement).
+    min_angle : float, optional
+        Degrees: bisect triangles thinner than this in some pose (at most 12 passes; ``None``
+        or 0: no such refinement).
     iterations : int
         Smoothing iterations per pass.
     max_vertices : int
@@ -308,6 +350,17 @@ def improve_mesh(vertices, triangles, *, max_area=None, iterations=10, max_verti
         return v, t
 
     v, t = polish(v, t)
+    if min_angle:
+        # thin triangles (short outline edges facing far vertices): bisect, then polish
+        for _ in range(12):
+            if v.shape[1] >= max_vertices:
+                break
+            v, t, added = refine_thin(v, t, np.radians(min_angle))
+            if not added:
+                break
+            stats["refined"] += added
+            stats["passes"] += 1
+            v, t = polish(v, t)
     if max_area is not None:
         # bisect until every triangle is small enough, then polish; smoothing may grow a
         # triangle again, hence a few outer rounds
