@@ -64,6 +64,10 @@ class _State:
         self.locked = np.asarray(locked, dtype=bool).copy()
         self.tol = float(tolerance)
         self.eps = float(eps)
+        # enclosure is tested much tighter than the other predicates: an original point may
+        # lie outside a new edge by round-off only (1e-12 of its outline's size)
+        self.eps_in = [1e-12 * max(float(np.hypot(*(o.max(axis=0) - o.min(axis=0)))), 1e-300)
+                       for o in self.orig]
         m = self.pos.shape[1]
         self.nxt = np.roll(np.arange(m), -1)
         self.prv = np.roll(np.arange(m), 1)
@@ -155,8 +159,8 @@ class _State:
         qp = q[:, None, :, :] - options[:, :, None, :]                       # (K, 3, L, 2)
         c1 = d1[..., 0:1] * qu[..., 1] - d1[..., 1:2] * qu[..., 0]           # (K, 3, L)
         c2 = d2[..., 0:1] * qp[..., 1] - d2[..., 1:2] * qp[..., 0]
-        s1 = c1 >= -self.eps * l1[..., None]
-        s2 = c2 >= -self.eps * l2[..., None]
+        s1 = c1 >= -self.eps_in[i] * l1[..., None]
+        s2 = c2 >= -self.eps_in[i] * l2[..., None]
         convex = (d1[..., 0] * d2[..., 1] - d1[..., 1] * d2[..., 0]) > 0      # (K, 3)
         inside = np.where(convex[..., None], s1 & s2, s1 | s2).all(axis=-1)
         t1 = np.clip(np.sum(qu * d1[:, :, None], axis=-1) / np.maximum(l1 * l1, 1e-300)[..., None], 0, 1)
