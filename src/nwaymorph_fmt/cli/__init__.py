@@ -20,11 +20,13 @@ __all__ = ["main", "COMMANDS"]
 # subcommand name -> module in this package
 COMMANDS = {
     "validate": "validate",
+    "build": "build",
     "pose": "pose",
     "weights": "weights",
     "deform": "deform",
     "export": "export",
     "plugins": "plugins",
+    "studio": "studio",
 }
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
