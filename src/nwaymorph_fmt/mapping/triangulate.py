@@ -37,8 +37,8 @@ from scipy.sparse.csgraph import shortest_path
 
 from ..errors import MappingError
 from .geometry import (
-    cross2, diagonals_inside_polygon, polygon_is_simple, scale_eps, segment_pairs_meet,
-    segments_inside_polygon, signed_area, triangle_signed_areas,
+    cross2, diagonals_inside_polygon, point_segment_distance, points_in_polygon, polygon_is_simple,
+    scale_eps, segment_pairs_meet, segments_inside_polygon, signed_area, triangle_signed_areas,
 )
 
 __all__ = ["CompatibleTriangulation", "triangulate_compatible"]
@@ -211,7 +211,7 @@ class _Builder:
             for d in dirs:
                 s = v + f * reach * d / np.hypot(*d)
                 ok = segments_inside_polygon(poly, np.array([prev_pt, s]), np.array([s, next_pt]))
-                if ok.all():
+                if ok.all() and _chain_valid(poly, np.array([prev_pt, s, next_pt]), scale_eps(poly)):
                     return s
         return None
 
@@ -287,7 +287,14 @@ def _pad_chain(pts, count):
 
 
 def _chain_valid(poly, pts, eps):
-    """Every link inside the polygon and no two non-consecutive links meeting."""
+    """Inner points strictly inside (off the boundary), every link inside the polygon, no two
+    non-consecutive links meeting."""
+    inner = pts[1:-1]
+    if len(inner):
+        e0, e1 = poly, np.roll(poly, -1, axis=0)
+        clearance = point_segment_distance(inner[:, None, :], e0[None], e1[None]).min(axis=1)
+        if not (points_in_polygon(inner, poly).all() and (clearance > 1e3 * eps).all()):
+            return False
     if not segments_inside_polygon(poly, pts[:-1], pts[1:], eps).all():
         return False
     k = len(pts) - 1
