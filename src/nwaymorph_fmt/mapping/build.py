@@ -55,6 +55,10 @@ class BuildOptions:
     max_steiner : int or None
         Give up beyond this many triangulation Steiner points per part (default 4 M + 16 for
         an outline of M simplified vertices).
+    min_angle : float
+        Degrees: triangles thinner than this in some pose are bisected (a few passes, adding
+        interior vertices) to lift the smallest angle; 0 disables. Default 1.0, the
+        validator's near-degenerate threshold.
     """
 
     reference: str | None = None
@@ -65,12 +69,13 @@ class BuildOptions:
     refine_matching: bool = True
     smooth_iterations: int = 10
     max_steiner: int | None = None
+    min_angle: float = 1.0
 
     def recorded(self) -> dict:
         """The options worth storing in the rig's correspondence (JSON-compatible)."""
         return {"tolerance": self.tolerance, "max_area": self.max_area,
                 "refine_matching": self.refine_matching,
-                "smooth_iterations": self.smooth_iterations}
+                "smooth_iterations": self.smooth_iterations, "min_angle": self.min_angle}
 
 
 @dataclass(slots=True)
@@ -89,7 +94,10 @@ class PartReport:
     steiner : int
         Steiner points the compatible triangulation added (Stage II/III).
     interior_vertices : int
-        All vertices not on the outline (Steiner points plus refinement vertices).
+        All vertices not on the outline (Steiner points plus refinement vertices): the
+        part's ``steiner`` list.
+    boundary_vertices : int
+        Vertices on the mesh boundary: the outline's plus those refinement put on its edges.
     vertices, triangles : int
     min_angle_deg : float
         Smallest triangle angle over all poses, in degrees.
@@ -108,6 +116,7 @@ class PartReport:
     merged_vertices: int
     steiner: int
     interior_vertices: int
+    boundary_vertices: int
     vertices: int
     triangles: int
     min_angle_deg: float
@@ -226,15 +235,20 @@ def _build_part(k, part_id, pose_ids, ref, parts_in, marks, styles, opts):
     tri = triangulate_compatible(common.positions, max_steiner=opts.max_steiner)
     t2 = time.perf_counter()
     vertices, triangles, improve_stats = improve_mesh(
-        tri.vertices, tri.triangles, max_area=opts.max_area, iterations=opts.smooth_iterations)
+        tri.vertices, tri.triangles, max_area=opts.max_area, min_angle=opts.min_angle,
+        iterations=opts.smooth_iterations)
     t3 = time.perf_counter()
     area = triangle_signed_areas(vertices, triangles)
     if not (area > 0).all():                         # guaranteed by construction; checked anyway
         raise MappingError(f"part {k}: a triangle is inverted after improvement",
                            code="TRIANGULATION_FAILED")
     loops = boundary_loops(triangles)
-    if len(loops) != 1 or len(loops[0]) != m:
+    outline = loops[0][loops[0] < m] if len(loops) == 1 else np.zeros(0, dtype=np.int64)
+    start = int(np.argmin(outline)) if len(outline) else 0
+    if len(outline) != m or not np.array_equal(np.roll(outline, -start), np.arange(m)):
         raise MappingError(f"part {k}: the mesh boundary is not the outline", code="TRIANGULATION_FAILED")
+    on_boundary = np.zeros(vertices.shape[1], dtype=bool)
+    on_boundary[loops[0]] = True
     shapes = {}
     for p, pid in enumerate(pose_ids):
         src = prepared[p]
@@ -246,12 +260,13 @@ def _build_part(k, part_id, pose_ids, ref, parts_in, marks, styles, opts):
                           markers={pid: list(marker_list) for pid in pose_ids} if marker_list else {},
                           options=opts.recorded())
     part = Part(id=part_id, triangles=triangles, shapes=shapes, draw_order=k, boundary=loops,
-                steiner=np.arange(m, vertices.shape[1]), correspondence=corr)
+                steiner=np.flatnonzero(~on_boundary), correspondence=corr)
     rep = PartReport(
         part_id=part_id,
         input_points={pid: int(len(np.asarray(parts_in[pid][k]))) for pid in pose_ids},
         outline_vertices=m, merged_vertices=common.union_count, steiner=tri.steiner,
-        interior_vertices=int(vertices.shape[1] - m), vertices=int(vertices.shape[1]),
+        interior_vertices=int((~on_boundary).sum()), boundary_vertices=int(on_boundary.sum()),
+        vertices=int(vertices.shape[1]),
         triangles=int(len(triangles)),
         min_angle_deg=float(np.degrees(triangle_min_angles(vertices, triangles).min())),
         max_outline_error=float(common.max_error.max()), splits=dict(tri.splits),
@@ -278,6 +293,10 @@ def _sanitize_options(options) -> BuildOptions:
             raise MappingError(f"max_area must be a positive number, got {opts.max_area!r}",
                                code="BAD_OPTION")
         opts.max_area = float(opts.max_area)
+    if not (isinstance(opts.min_angle, (int, float)) and 0 <= opts.min_angle < 60):
+        raise MappingError(f"min_angle must be in [0, 60) degrees, got {opts.min_angle!r}",
+                           code="BAD_OPTION")
+    opts.min_angle = float(opts.min_angle)
     if not isinstance(opts.smooth_iterations, int) or opts.smooth_iterations < 0:
         raise MappingError("smooth_iterations must be a non-negative integer", code="BAD_OPTION")
     return opts
@@ -300,6 +319,10 @@ def _sanitize_inputs(outlines, positions, markers):
         raise MappingError("pose ids must be unique strings", code="BAD_OUTLINE")
     parts_in = {}
     for pid, value in zip(pose_ids, outlines.values()):
+        if isinstance(value, dict) or (isinstance(value, (list, tuple)) and any(isinstance(v, dict) for v in value)):
+            raise MappingError(f"pose {pid!r}: outlines with holes are not supported; give the "
+                               "outer outline only, or cut the ring open into a simple outline",
+                               code="HOLES_UNSUPPORTED", pointer=f"/outlines/{pid}")
         if _is_single_outline(value):
             parts_in[pid] = [value]
         elif isinstance(value, (list, tuple)) and value:
