@@ -72,11 +72,11 @@ def gingerbread_poses(rig):
         h.update({idx[k]: tuple(np.asarray(v[idx[k]]) + d) for k, d in targets.items()})
         return {part.id: h}
 
-    nwm.add_deformed_pose(rig, base, moved(l_hand=(20, -110), r_hand=(-20, -110)), "arms_up", (1.0, 0.0),
+    nwm.add_deformed_pose(rig, base, moved(l_hand=(-8, -45), r_hand=(8, -45)), "arms_up", (1.0, 0.0),
                           name="Arms up")
     nwm.add_deformed_pose(rig, base, moved(head=(45, 8), l_hand=(40, 30), r_hand=(40, -40)), "lean", (0.0, 1.0),
                           name="Lean")
-    nwm.add_deformed_pose(rig, base, moved(r_foot=(60, -70), l_hand=(-10, -40)), "kick", (-1.0, 0.0), name="Kick")
+    nwm.add_deformed_pose(rig, base, moved(r_foot=(40, -25), l_hand=(-10, -30)), "kick", (-1.0, 0.0), name="Kick")
     return rig
 
 

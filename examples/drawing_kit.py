@@ -12,7 +12,7 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
-__all__ = ["arm_outline", "smooth_closed_path", "polygon_path", "write_layers_svg", "hex_color", "ellipse", "polar_shape"]
+__all__ = ["arm_markers", "arm_outline", "smooth_closed_path", "polygon_path", "write_layers_svg", "hex_color", "ellipse", "polar_shape"]
 
 
 def smooth_closed_path(points, tension=1.0) -> str:
@@ -59,7 +59,9 @@ def write_layers_svg(path, width, height, layers, title="") -> None:
     Parameters
     ----------
     layers : list of dict
-        ``{"id", "label", "position": (u, v), "hidden": bool, "parts": [(part_id, d, style_dict), ...]}``.
+        ``{"id", "label", "position": (u, v), "hidden": bool, "parts": [(part_id, d, style_dict), ...],
+        "markers": [(label, part_id, (x, y)), ...]}``. A marker is a small circle on the part's
+        outline pinning a point that corresponds across poses.
     """
     out = [
         '<?xml version="1.0" encoding="UTF-8"?>',
@@ -77,35 +79,71 @@ def write_layers_svg(path, width, height, layers, title="") -> None:
         for part_id, d, st in layer["parts"]:
             css = ";".join(f"{k}:{v}" for k, v in st.items())
             out.append(f'    <path id="{layer["id"]}-{part_id}" nwaymorph:part="{part_id}" style="{css}" d="{d}"/>')
+        for label, part_id, (x, y) in layer.get("markers", []):
+            out.append(f'    <circle id="{layer["id"]}-marker-{label}" nwaymorph:marker="{label}" nwaymorph:part="{part_id}"'
+                       f' cx="{x:.2f}" cy="{y:.2f}" r="3" style="fill:#ff00ff;stroke:none"/>')
         out.append("  </g>")
     out.append("</svg>")
     Path(path).write_text("\n".join(out) + "\n")
 
 
-def arm_outline(shoulder, shoulder_angle, elbow_angle, wrist_angle, n=12, lengths=(130.0, 115.0, 45.0)):
-    """(m, 2) closed outline of an upper arm, forearm and mitten hand hanging from ``shoulder``.
+def arm_outline(shoulder, shoulder_angle, elbow_angle, wrist_angle, n=12, lengths=(130.0, 115.0, 45.0),
+                widths=(26.0, 17.0, 19.0)):
+    """(m, 2) closed outline of an arm hanging from ``shoulder``: a tube of tapering width around
+    a smooth centre line through shoulder, elbow, wrist and fingertip, with round ends.
 
-    Angles in radians (y down: negative turns upwards on screen), each relative to the previous bone.
+    Angles in radians (y down: negative turns upwards on screen), each relative to the previous
+    bone. The outline runs: one side from shoulder to hand (``3 * n`` points), the hand's round
+    cap (5 points, the middle one is the fingertip), the other side back, the shoulder's round
+    cap (5 points, the middle one on the shoulder's far side).
     """
-    SHOULDER = np.asarray(shoulder, dtype=float)
-    upper, fore, hand = lengths
-    a1 = shoulder_angle
-    a2 = a1 + elbow_angle
-    a3 = a2 + wrist_angle
-    elbow = SHOULDER + upper * np.array([np.cos(a1), np.sin(a1)])
-    wrist = elbow + fore * np.array([np.cos(a2), np.sin(a2)])
-    tip = wrist + hand * np.array([np.cos(a3), np.sin(a3)])
+    joints = [np.asarray(shoulder, dtype=float)]
+    heading = 0.0
+    for length, turn in zip(lengths, (shoulder_angle, elbow_angle, wrist_angle)):
+        heading += turn
+        joints.append(joints[-1] + length * np.array([np.cos(heading), np.sin(heading)]))
+    joints = np.array(joints)
+    # a smooth centre line: the joint polyline, densely resampled, then averaged over a window
+    # (the ends stay put), then resampled to 3 n points evenly by arc length
+    seg = np.linalg.norm(np.diff(joints, axis=0), axis=1)
+    cum = np.concatenate([[0.0], np.cumsum(seg)])
+    dense_s = np.linspace(0.0, cum[-1], 400)
+    dense = np.c_[np.interp(dense_s, cum, joints[:, 0]), np.interp(dense_s, cum, joints[:, 1])]
+    k = 40
+    padded = np.concatenate([2 * dense[:1] - dense[k:0:-1], dense, 2 * dense[-1:] - dense[-2:-k - 2:-1]])
+    kernel = np.ones(2 * k + 1) / (2 * k + 1)
+    smooth = np.c_[np.convolve(padded[:, 0], kernel, "valid"), np.convolve(padded[:, 1], kernel, "valid")]
+    sc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(smooth, axis=0), axis=1))])
+    t = np.linspace(0.0, 1.0, 3 * n)
+    centre = np.c_[np.interp(t * sc[-1], sc, smooth[:, 0]), np.interp(t * sc[-1], sc, smooth[:, 1])]
+    d = np.gradient(centre, axis=0)
+    d /= np.linalg.norm(d, axis=1, keepdims=True)
+    normal = np.c_[-d[:, 1], d[:, 0]]
+    w = np.interp(t, [0.0, 0.45, 0.8, 1.0], [widths[0], widths[1], widths[1], widths[2]])
+    left, right = centre + normal * w[:, None], centre - normal * w[:, None]
 
-    def side(p, q, w0, w1, sign):
-        t = np.linspace(0, 1, n, endpoint=False)[:, None]
-        d = (q - p) / np.linalg.norm(q - p)
-        nrm = np.array([-d[1], d[0]]) * sign
-        return p + (q - p) * t + nrm * (w0 + (w1 - w0) * t)
+    def cap(centre_point, direction, radius, start):
+        ang = np.arctan2(direction[1], direction[0]) + start + np.linspace(0, -np.pi, 7)[1:-1]
+        return centre_point + radius * np.c_[np.cos(ang), np.sin(ang)]
 
-    left = np.concatenate([side(SHOULDER, elbow, 26, 20, 1), side(elbow, wrist, 20, 15, 1), side(wrist, tip, 20, 18, 1)])
-    right = np.concatenate([side(SHOULDER, elbow, 26, 20, -1), side(elbow, wrist, 20, 15, -1), side(wrist, tip, 20, 18, -1)])
-    d = (tip - wrist) / np.linalg.norm(tip - wrist)
-    cap = [tip + 18 * np.array([np.cos(b), np.sin(b)]) for b in np.arctan2(d[1], d[0]) + np.linspace(np.pi / 2, -np.pi / 2, 7)[1:-1]]
-    d0 = (elbow - SHOULDER) / np.linalg.norm(elbow - SHOULDER)
-    base = [SHOULDER + 26 * np.array([np.cos(b), np.sin(b)]) for b in np.arctan2(d0[1], d0[0]) + np.linspace(-np.pi / 2, -3 * np.pi / 2, 7)[1:-1]]
-    return np.concatenate([left, np.array(cap), right[::-1], np.array(base)])
+    hand = cap(centre[-1], d[-1], w[-1], np.pi / 2)
+    base = cap(centre[0], -d[0], w[0], np.pi / 2)
+    return np.concatenate([left, hand, right[::-1], base])
+
+
+def arm_markers(points, part_id, n=12, lengths=(130.0, 115.0, 45.0)):
+    """Markers for an :func:`arm_outline`: fingertip, shoulder, and both sides of elbow and wrist.
+
+    Returns a list of ``(label, part_id, (x, y))`` for :func:`write_layers_svg`.
+    """
+    side = 3 * n
+    total = float(sum(lengths))
+    at = {"elbow": lengths[0] / total, "wrist": (lengths[0] + lengths[1]) / total}
+    out = [("fingertip", part_id, points[side + 2]), ("shoulder", part_id, points[2 * side + 7])]
+    for name, t in at.items():
+        k = int(round(t * (side - 1)))
+        out.append((f"{name}_a", part_id, points[k]))                # first side, shoulder to hand
+        out.append((f"{name}_b", part_id, points[2 * side + 4 - k]))  # the other side, hand to shoulder
+    # in the order they come around the outline
+    order = {"elbow_a": 0, "wrist_a": 1, "fingertip": 2, "wrist_b": 3, "elbow_b": 4, "shoulder": 5}
+    return sorted(out, key=lambda m: order[m[0]])

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from drawing_kit import arm_outline, ellipse, hex_color, polygon_path, smooth_closed_path, write_layers_svg  # noqa: E402
+from drawing_kit import arm_markers, arm_outline, ellipse, hex_color, polygon_path, smooth_closed_path, write_layers_svg  # noqa: E402
 
 BODY = {"fill": hex_color((0.25, 0.4, 0.75)), "stroke": hex_color((0.1, 0.15, 0.35)), "stroke-width": "3"}
 HEAD = {"fill": hex_color((0.98, 0.8, 0.65)), "stroke": hex_color((0.45, 0.25, 0.15)), "stroke-width": "3"}
@@ -31,8 +31,11 @@ def head(tilt):
     return ellipse(256, 130, 52, 60, n=20, rotation=tilt)
 
 
+ARM_LENGTHS = (105.0, 90.0, 35.0)
+
+
 def arm(shoulder, elbow):
-    return arm_outline((300.0, 215.0), shoulder, elbow, 0.1, n=8, lengths=(105.0, 90.0, 35.0))
+    return arm_outline((300.0, 215.0), shoulder, elbow, 0.1, n=8, lengths=ARM_LENGTHS)
 
 
 POSES = {
@@ -49,7 +52,7 @@ def layers():
             ("body", polygon_path(body()), BODY),
             ("head", smooth_closed_path(head(p["tilt"])), HEAD),
             ("arm", polygon_path(arm(p["shoulder"], p["elbow"])), ARM),
-        ]})
+        ], "markers": arm_markers(arm(p["shoulder"], p["elbow"]), "arm", n=8, lengths=ARM_LENGTHS)})
     return out
 
 

@@ -1,6 +1,8 @@
 """Draw snake.svg: a snake (a tapered strip) curled four ways, for rigid vs linear in-betweens.
 
-The paper's Figure 4 (bottom) morphs a snake between curls. Here the poses are: straight,
+The paper's Figure 4 (bottom) morphs a snake between curls. Two markers (small circles with
+``nwaymorph:marker``) pin the snout and the tail tip in every pose, as the paper's users mark
+corresponding points. Here the poses are: straight,
 an S-bend, curled up and curled down (the tail turned by 270 degrees relative to the head in
 the curls). Linear vertex blending between the two curls collapses the body; rigid
 interpolation keeps its width. Extrapolating past a curl shows what shear limiting does.
@@ -49,8 +51,11 @@ POSES = {
 def layers():
     out = []
     for name, (pos, profile) in POSES.items():
+        points = outline(profile)
+        n = (len(points) - 7 - 1) // 2  # left side, tail tip, right side, snout
+        markers = [("snout", "body", points[-4]), ("tail", "body", points[n])]
         out.append({"id": name, "label": name.replace("_", " ").capitalize(), "position": pos,
-                    "parts": [("body", polygon_path(outline(profile)), BODY)]})
+                    "parts": [("body", polygon_path(points), BODY)], "markers": markers})
     return out
 
 

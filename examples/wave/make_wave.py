@@ -2,7 +2,8 @@
 
 Poses at u = 0, 1, 2, 3 (v = 0) are collinear: a thin-plate spline over the pose points has
 no unique solution there, the biharmonic pose-space weights are fine. The path sweeps back and
-forth along the line.
+forth along the line. Markers pin the fingertip, the shoulder, and both sides of the elbow and the wrist in every
+pose, so the two sides of the arm stay in step.
 
     python examples/wave/make_wave.py      # writes examples/wave/wave.svg
 """
@@ -13,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from drawing_kit import arm_outline, hex_color, polygon_path, write_layers_svg  # noqa: E402
+from drawing_kit import arm_markers, arm_outline, hex_color, polygon_path, write_layers_svg  # noqa: E402
 
 ARM = {"fill": hex_color((0.95, 0.72, 0.55)), "stroke": hex_color((0.5, 0.3, 0.2)), "stroke-width": "2.5"}
 SHOULDER = np.array([180.0, 380.0])
@@ -28,8 +29,13 @@ POSES = {  # shoulder, elbow, wrist angles (radians; y down, so negative is up)
 
 
 def layers():
-    return [{"id": name, "label": name.replace("_", " ").capitalize(), "position": pos,
-             "parts": [("arm", polygon_path(arm_outline(SHOULDER, *angles)), ARM)]} for name, (pos, angles) in POSES.items()]
+    out = []
+    for name, (pos, angles) in POSES.items():
+        points = arm_outline(SHOULDER, *angles)
+        markers = arm_markers(points, "arm")
+        out.append({"id": name, "label": name.replace("_", " ").capitalize(), "position": pos,
+                    "parts": [("arm", polygon_path(points), ARM)], "markers": markers})
+    return out
 
 
 if __name__ == "__main__":

@@ -47,7 +47,8 @@ def test_example_exports_play_like_the_renderer(rig_path, path_id):
     root = etree.fromstring(svg)
     for a in root.iter("{http://www.w3.org/2000/svg}animate"):
         values = a.get("values").split(";")
-        assert len({signature(v) for v in values}) == 1
+        if a.get("attributeName") == "d":  # path data: one command signature in every value
+            assert len({signature(v) for v in values}) == 1
         assert len(values) == len(a.get("keyTimes").split(";"))
     mad, off = compare(resvg_rgba(svg), ours[0])
     assert mad < MAD and off < OFF, ("resvg", mad, off)

@@ -56,7 +56,9 @@ CASES = [
     ("snake", _snake, 3, True, 4, False),
     ("snake", _snake, 8, True, 8, False),
     ("character", _character, 4, True, 6, False),
-    ("character", _character, 6, False, 8, False),
+    # without markers; 8 was measured when unmarked starts were matched up to half a turn off
+    # (mean marker error 0.23 of the perimeter); matched right (0.05, see test_matching) it needs more
+    ("character", _character, 6, False, 12, False),
     ("bird", _bird, 4, True, 6, False),
     ("bird", _bird, 7, True, 8, False),
 ]

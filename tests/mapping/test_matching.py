@@ -36,6 +36,45 @@ def test_best_start_recovers_a_cyclic_shift_under_similarity(shift):
     assert abs(np.angle(np.exp(2j * np.pi * (got - want)))) / (2 * np.pi) <= 1 / 256
 
 
+def test_nearly_symmetric_parts_are_not_matched_upside_down():
+    """A lens (a mouth, an eye) fits itself turned half way round almost as well; drawn in one
+    frame, it must keep its orientation, or the in-betweens spin."""
+    t = np.linspace(0, 2 * np.pi, 40, endpoint=False)
+    lens = np.c_[60 * np.cos(t), 10 * np.sin(t) + 2 * np.cos(t) ** 2]
+    smile = lens + np.c_[np.zeros(40), -8 * np.cos(t) ** 2]
+    for shift in (0, 7, 20, 33):
+        pts = np.roll(smile, -shift, axis=0)
+        want = arc_length_parameters(pts)[(40 - shift) % 40]
+        got = best_start_offsets(lens, pts)[0]
+        assert abs(np.angle(np.exp(2j * np.pi * (got - want)))) / (2 * np.pi) <= 1 / 64
+
+
+def test_a_clearly_rotated_part_is_still_matched_rotated():
+    t = np.linspace(0, 2 * np.pi, 200, endpoint=False)
+    r = 1 + 0.5 * np.cos(t) + 0.2 * np.sin(2 * t)  # no rotational symmetry
+    ref = np.c_[r * np.cos(t), r * np.sin(t)]
+    pts = ref @ np.array([[0.0, 1.0], [-1.0, 0.0]])  # turned by 90 degrees, same vertex order
+    got = best_start_offsets(ref, pts)[0]
+    assert abs(np.angle(np.exp(2j * np.pi * got))) / (2 * np.pi) <= 1 / 128
+
+
+@pytest.mark.parametrize("gen,n", [("character", 6), ("bird", 7)])
+def test_unmarked_matching_lands_near_the_true_features(gen, n):
+    from . import shapes
+
+    make = getattr(shapes, gen)
+    ref, ref_marks = make(0)
+    rp = arc_length_parameters(ref)
+    errors = []
+    for i in range(1, n):
+        pts, marks = make(i)
+        pp = arc_length_parameters(pts)
+        m = match_outline(ref, pts)
+        for a, b in zip(ref_marks, marks):
+            errors.append(abs(np.angle(np.exp(2j * np.pi * (m.forward(rp[a]) - pp[b])))) / (2 * np.pi))
+    assert np.mean(errors) < 0.08  # was 0.23 (character) and 0.11 (bird) before the orientation prior
+
+
 def test_markers_are_exact_anchors_and_the_map_inverts():
     ref, mr = star(5, 100, 40, 0.0, n=200)
     pts, mp = star(5, 80, 50, 0.7, n=260)

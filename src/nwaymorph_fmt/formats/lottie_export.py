@@ -14,6 +14,7 @@ from typing import Literal
 from ..errors import ExportError
 from .lottie.document import build_lottie, frame_sequence_document, placed
 from .lottie.tracks import (
+    resolve_mode,
     canvas_size, check_export_options, coerce_options, frame_numbers, part_tracks, render_pngs, viewport,
     write_export,
 )
@@ -27,11 +28,13 @@ class LottieOptions:
 
     Attributes
     ----------
-    mode : {"layers", "frames"}
+    mode : {"auto", "layers", "frames"}
         ``layers``: shape layers for vector parts and piecewise-affine image layers for
         textured parts (resolution independent). ``frames``: one embedded PNG per frame,
         rendered by :func:`nwaymorph_fmt.render.render_frame` (the fallback for dense meshes
-        or players without masks).
+        or players without masks). ``auto`` (default): ``layers``, unless the textured parts
+        would need more than ``TEXTURED_KEYFRAME_BUDGET`` (100,000) triangle keyframes
+        (triangles x pose textures x frames, about 16 MB), then ``frames``.
     tolerance : float or None
         Keyframe reduction tolerance in canvas pixels; ``None`` (default) writes one keyframe
         per frame, exact at every frame.
@@ -48,7 +51,7 @@ class LottieOptions:
         Pixels per canvas unit.
     """
 
-    mode: Literal["layers", "frames"] = "layers"
+    mode: Literal["auto", "layers", "frames"] = "auto"
     tolerance: float | None = None
     grow: float = 1.0
     base_dir: str | None = None
@@ -84,7 +87,8 @@ def lottie_document(clip, options=None, progress=None):
     frames = frame_numbers(clip)
     width, height = canvas_size(clip.rig)
     vp = viewport(clip.rig, opts.size, opts.scale)
-    if opts.mode == "frames":
+    mode = resolve_mode(opts.mode, clip)
+    if mode == "frames":
         pngs = render_pngs(clip, (vp.width, vp.height), opts.base_dir, progress)
         doc = frame_sequence_document(clip.path_id, float(clip.fps), frames, pngs, vp.width, vp.height)
         return doc, 2 * len(pngs)
@@ -126,7 +130,7 @@ class LottieExporter:
         doc, keyframes = lottie_document(clip, opts, progress)
         data = encode_lottie(doc)
         exact = None
-        if opts.tolerance is not None and opts.mode == "layers":
+        if opts.tolerance is not None and resolve_mode(opts.mode, clip) == "layers":
             exact = encode_lottie(lottie_document(clip, replace(opts, tolerance=None))[0])
         return write_export(self.id, out_path, data, len(clip.frames), exact,
                             layers=len(doc["layers"]), keyframes=keyframes)

@@ -28,6 +28,7 @@ from .lottie.document import COLOR_TOLERANCE
 from .lottie.mesh import decompose_linear, grow_triangles, mask_growth, stack_opacities, triangle_affines
 from .lottie.reduction import hold_keys, linear_keys
 from .lottie.tracks import (
+    resolve_mode,
     canvas_size, check_export_options, coerce_options, frame_numbers, image_data_uri, part_tracks, render_pngs,
     viewport, write_export,
 )
@@ -43,7 +44,7 @@ class SvgAnimOptions:
 
     Attributes
     ----------
-    mode : {"layers", "frames"}
+    mode : {"auto", "layers", "frames"}
         ``layers``: animated paths and clipped texture triangles; ``frames``: a flipbook of
         embedded PNG frames rendered by :func:`nwaymorph_fmt.render.render_frame`.
     tolerance : float or None
@@ -59,7 +60,7 @@ class SvgAnimOptions:
         Pixels per canvas unit.
     """
 
-    mode: Literal["layers", "frames"] = "layers"
+    mode: Literal["auto", "layers", "frames"] = "auto"
     tolerance: float | None = None
     grow: float = 0.75
     base_dir: str | None = None
@@ -245,7 +246,8 @@ def svg_document(clip, options=None, progress=None) -> bytes:
                                               "viewBox": " ".join(_nums(box, 4))}, nsmap={None: SVG_NS})
     etree.SubElement(root, f"{{{SVG_NS}}}title").text = clip.path_id
     tl = _Timeline(frames, clip.fps, clip.loop, opts.tolerance)
-    if opts.mode == "frames":
+    mode = resolve_mode(opts.mode, clip)
+    if mode == "frames":
         _flipbook(tl, root, render_pngs(clip, (vp.width, vp.height), opts.base_dir, progress), box)
     else:
         defs = etree.SubElement(root, f"{{{SVG_NS}}}defs")
@@ -281,6 +283,6 @@ class SvgAnimExporter:
         opts = coerce_options(SvgAnimOptions, options)
         data = svg_document(clip, opts, progress)
         exact = None
-        if opts.tolerance is not None and opts.mode == "layers":
+        if opts.tolerance is not None and resolve_mode(opts.mode, clip) == "layers":
             exact = svg_document(clip, replace(opts, tolerance=None))
         return write_export(self.id, out_path, data, len(clip.frames), exact)

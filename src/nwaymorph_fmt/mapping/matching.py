@@ -184,7 +184,14 @@ def _refine_segment(ref, ref_params, pts, pts_params, x0, x1, y0, y1, samples, s
     return x0 + (x1 - x0) * u, y0 + (y1 - y0) * v, c
 
 
-def best_start_offsets(ref, pts, samples=512, count=3):
+# Poses are drawn in one frame, so among starts that fit about equally well (within this
+# fraction of the reference's spread) the one that turns the outline least wins. Without it a
+# nearly symmetric part (a mouth, an eye) may be matched upside down and spin through the
+# in-betweens; a part that is clearly rotated still fits best rotated.
+ORIENTATION_SLACK = 0.05
+
+
+def best_start_offsets(ref, pts, samples=512, count=3, slack=ORIENTATION_SLACK):
     """Start offsets on ``pts`` that best align with B0's vertex 0, best first.
 
     Parameters
@@ -194,7 +201,12 @@ def best_start_offsets(ref, pts, samples=512, count=3):
     samples : int
         Uniform arc-length samples per outline.
     count : int
-        How many offsets to return.
+        How many offsets to return: the chosen start and its nearest neighbouring offsets (the
+        refinement fine-tunes among them), never a distant alternative such as the start half
+        way round a symmetric shape.
+    slack : float
+        Local minima of the fit residual within ``slack`` times the reference's spread of the
+        best one count as equally good; of those, the one needing the smallest rotation wins.
 
     Returns
     -------
@@ -205,7 +217,7 @@ def best_start_offsets(ref, pts, samples=512, count=3):
     -----
     For each cyclic shift ``k`` the residual of the best similarity ``c`` (complex) mapping the
     shifted samples ``b`` onto ``a`` is ``|a|^2 - |<a, b_k>|^2 / |b|^2`` with centred samples;
-    all ``<a, b_k>`` come from one FFT cross-correlation.
+    all ``<a, b_k>`` come from one FFT cross-correlation, and ``arg <a, b_k>`` is the rotation.
     """
     s = np.arange(samples) / samples
     a = sample_closed(ref, s)
@@ -214,8 +226,15 @@ def best_start_offsets(ref, pts, samples=512, count=3):
     zb = (b[:, 0] + 1j * b[:, 1]) - (b[:, 0] + 1j * b[:, 1]).mean()
     # corr[k] = sum_n za[n] * conj(zb[n + k])
     corr = np.conj(np.fft.ifft(np.conj(np.fft.fft(za)) * np.fft.fft(zb)))
-    residual = np.sum(np.abs(za) ** 2) - np.abs(corr) ** 2 / max(np.sum(np.abs(zb) ** 2), 1e-300)
-    order = np.argsort(residual, kind="stable")[:count]
+    spread = np.sum(np.abs(za) ** 2)
+    residual = spread - np.abs(corr) ** 2 / max(np.sum(np.abs(zb) ** 2), 1e-300)
+    window = max(1, samples // 64)
+    neighbours = np.stack([np.roll(residual, d) for d in range(-window, window + 1)])
+    minima = np.flatnonzero(residual <= neighbours.min(axis=0))
+    good = minima[residual[minima] <= residual.min() + slack * spread]
+    best = int(good[np.argmax(np.cos(np.angle(corr[good])))])
+    near = (best + np.arange(-(count // 2), count - count // 2)) % samples
+    order = near[np.argsort(residual[near], kind="stable")]
     return order / samples
 
 

@@ -243,17 +243,34 @@ def coerce_options(cls, options):
     raise ExportError(f"options must be a {cls.__name__} or a dict, not {type(options).__name__}")
 
 
+# "auto" mode switches to embedded frames above this many textured-triangle keyframes
+# (triangles x pose textures x frames); each costs about 160 bytes of Lottie or SVG, so the
+# budget keeps a piecewise-affine export under about 16 MB.
+TEXTURED_KEYFRAME_BUDGET = 100_000
+
+
+def resolve_mode(mode: str, clip) -> str:
+    """``"layers"`` or ``"frames"`` for ``mode`` (``"auto"`` picks by the textured-mesh cost)."""
+    if mode != "auto":
+        return mode
+    cost = 0
+    for part in clip.rig.parts:
+        textures = sum(1 for s in part.shapes.values() if s.texture is not None)
+        cost += len(part.triangles) * textures * len(clip.frames)
+    return "frames" if cost > TEXTURED_KEYFRAME_BUDGET else "layers"
+
+
 def check_export_options(fmt, mode, tolerance, grow, size=None, scale=None) -> None:
     """Check the options the Lottie and SVG exporters share.
 
     Raises
     ------
     ExportError
-        ``mode`` not ``layers``/``frames``, negative or non-finite ``tolerance``, ``grow``
+        ``mode`` not ``auto``/``layers``/``frames``, negative or non-finite ``tolerance``, ``grow``
         outside [0, 8] pixels, ``size`` not two integers in [1, 16384], ``scale`` not positive.
     """
-    if mode not in ("layers", "frames"):
-        raise ExportError(f"{fmt} mode must be 'layers' or 'frames', not {mode!r}")
+    if mode not in ("auto", "layers", "frames"):
+        raise ExportError(f"{fmt} mode must be 'auto', 'layers' or 'frames', not {mode!r}")
     if tolerance is not None and not (isinstance(tolerance, (int, float)) and math.isfinite(tolerance) and tolerance >= 0):
         raise ExportError(f"tolerance must be a non-negative number of pixels, not {tolerance!r}")
     if not (isinstance(grow, (int, float)) and math.isfinite(grow) and 0 <= grow <= 8):
