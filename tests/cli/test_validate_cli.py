@@ -71,3 +71,10 @@ def test_negative_point_values_are_accepted_after_at():
 
     assert _attach_negative_values(["pose", "r.json", "--at", "-0.5,1", "-o", "x"]) == ["pose", "r.json", "--at=-0.5,1", "-o", "x"]
     assert _attach_negative_values(["pose", "--at", "0.5,-1"]) == ["pose", "--at", "0.5,-1"]
+
+
+def test_point_lists_may_hold_negative_coordinates():
+    from nwaymorph_fmt.cli import _attach_negative_values
+
+    assert _attach_negative_values(["path", "r", "--through", "0,0", "-1,0", "1,-2", "--loop"]) == [
+        "path", "r", "--through=0,0", "--through=-1,0", "--through=1,-2", "--loop"]

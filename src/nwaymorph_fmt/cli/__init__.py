@@ -24,6 +24,7 @@ COMMANDS = {
     "pose": "pose",
     "weights": "weights",
     "deform": "deform",
+    "path": "path",
     "export": "export",
     "plugins": "plugins",
     "studio": "studio",
@@ -54,13 +55,18 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-# options whose value is a point and may start with a minus sign ("--at -0.5,1")
+# options whose values are points and may start with a minus sign ("--at -0.5,1")
 _POINT_OPTIONS = ("--at",)
+_POINT_LIST_OPTIONS = ("--through",)
 _NUMBERISH = re.compile(r"^-[0-9.]")
+_POINTISH = re.compile(r"^-?[0-9.][^,]*,-?[0-9.]")
 
 
 def _attach_negative_values(argv):
-    """argparse reads "--at -0.5,1" as two options; rewrite it as "--at=-0.5,1"."""
+    """argparse reads "--at -0.5,1" as two options; rewrite it as "--at=-0.5,1".
+
+    A point-list option ("--through 0,0 -1,0 2,1") becomes one "--through=P" per point.
+    """
     out, i = [], 0
     while i < len(argv):
         a = argv[i]
@@ -68,6 +74,14 @@ def _attach_negative_values(argv):
             out.append(f"{a}={argv[i + 1]}")
             i += 2
             continue
+        if a in _POINT_LIST_OPTIONS:
+            j = i + 1
+            while j < len(argv) and _POINTISH.match(argv[j]):
+                out.append(f"{a}={argv[j]}")
+                j += 1
+            if j > i + 1:
+                i = j
+                continue
         out.append(a)
         i += 1
     return out

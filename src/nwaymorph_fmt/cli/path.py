@@ -1,0 +1,97 @@
+"""List, add or remove animation paths of a rig (the pose-space trajectories exporters play).
+
+Examples:
+  nwaymorph path walk.json                                        # list the paths
+  nwaymorph path walk.json --add cycle --through 0,0 1,0 0,1 0,0 --seconds 0.5 --loop
+  nwaymorph path walk.json --add hop --through 0,0 0,1 --times 0,0.3 --easing ease_out -o hop.json
+  nwaymorph path walk.json --remove cycle
+
+--add puts keys at the --through points, --seconds apart (or at --times); the rig is written
+back to RIG (or to -o OUT) only if it still validates. An .svg rig is updated in its drawing.
+"""
+
+from __future__ import annotations
+
+import sys
+
+from ..errors import NwaymorphError
+from ..model import EASINGS, INTERPOLATIONS, Path, PathKey
+from .pose import _point_arg
+
+
+def add_args(parser):
+    parser.add_argument("rig", metavar="RIG", help="rig file (.json, or .svg with an embedded rig)")
+    action = parser.add_mutually_exclusive_group()
+    action.add_argument("--add", metavar="ID", help="add a path with this id")
+    action.add_argument("--remove", metavar="ID", help="remove the path with this id")
+    parser.add_argument("--through", nargs="+", action="extend", type=_point_arg, metavar="U,V",
+                        help="key points (with --add)")
+    timing = parser.add_mutually_exclusive_group()
+    timing.add_argument("--seconds", type=float, default=1.0, help="seconds between keys (default 1)")
+    timing.add_argument("--times", metavar="T,T,...", help="key times in seconds, comma-separated")
+    parser.add_argument("--fps", type=float, default=24.0, help="frames per second exporters sample at (default 24)")
+    parser.add_argument("--loop", action="store_true", help="the animation loops")
+    parser.add_argument("--interpolation", choices=INTERPOLATIONS, default="catmull_rom",
+                        help="how the point moves between keys (default catmull_rom)")
+    parser.add_argument("--easing", choices=[e for e in EASINGS], default="linear",
+                        help="timing of every segment (default linear)")
+    parser.add_argument("--name", default="", help="display name of the added path")
+    parser.add_argument("-o", "--output", metavar="OUT", help="write here instead of back to RIG")
+
+
+def _times(args, n):
+    if args.times is None:
+        if not args.seconds > 0:
+            raise NwaymorphError(f"--seconds must be > 0, not {args.seconds}")
+        return [i * args.seconds for i in range(n)]
+    try:
+        times = [float(t) for t in args.times.split(",")]
+    except ValueError:
+        raise NwaymorphError(f"--times must be numbers separated by commas, not {args.times!r}") from None
+    if len(times) != n:
+        raise NwaymorphError(f"--times gives {len(times)} times for {n} --through points")
+    return times
+
+
+def run(args) -> int:
+    from .. import load, save
+    from ..validate import validate
+
+    rig = load(args.rig)
+    if args.add is None and args.remove is None:
+        if args.through:
+            raise NwaymorphError("--through needs --add ID")
+        for p in rig.paths:
+            print(f"{p.id}: {len(p.keys)} keys, {p.duration:g} s, {p.fps:g} fps, {p.interpolation}"
+                  + (", loops" if p.loop else "") + (f", {len(p.samples)} recorded samples" if p.samples is not None else ""))
+        if not rig.paths:
+            print(f"{args.rig}: no paths")
+        return 0
+    if args.remove is not None:
+        if args.remove not in [p.id for p in rig.paths]:
+            raise NwaymorphError(f"the rig has no path {args.remove!r}", source=args.rig, pointer="/paths")
+        rig.paths = [p for p in rig.paths if p.id != args.remove]
+        what = f"removed path {args.remove!r}"
+    else:
+        if args.add in [p.id for p in rig.paths]:
+            raise NwaymorphError(f"the rig already has a path {args.add!r}; --remove it first", source=args.rig,
+                                 pointer="/paths")
+        if not args.through:
+            raise NwaymorphError("--add needs --through U,V [U,V ...]")
+        times = _times(args, len(args.through))
+        keys = [PathKey(t, p, args.easing) for t, p in zip(times, args.through)]
+        rig.paths.append(Path(args.add, keys, name=args.name, fps=args.fps, loop=args.loop,
+                              interpolation=args.interpolation))
+        what = f"added path {args.add!r} ({len(keys)} keys, {times[-1] - times[0]:g} s)"
+    report = validate(rig)
+    if not report.ok:
+        for issue in report.errors:
+            print(f"nwaymorph path: {issue.pointer}: {issue.code} {issue.message}", file=sys.stderr)
+        print("nwaymorph path: the rig would not validate; nothing written", file=sys.stderr)
+        return 1
+    for issue in report.warnings:
+        print(f"nwaymorph path: warning: {issue.pointer}: {issue.code} {issue.message}", file=sys.stderr)
+    out = args.output or args.rig
+    save(rig, out)
+    print(f"{out}: {what}")
+    return 0
