@@ -22,6 +22,7 @@ import numpy as np
 
 from ..errors import DrawingImportError
 from ..formats.drawing import build_from_drawing, import_drawings
+from ._checks import refuse_invalid
 
 __all__ = ["add_args", "run", "rig_summary"]
 
@@ -117,8 +118,6 @@ def _relative_sources(rig, out):
 
 
 def run(args) -> int:
-    from ..validate import validate
-
     start = time.perf_counter()
     out, embed_source = _check_args(args)
     drawing = import_drawings(args.inputs, tolerance=args.tolerance * IMPORT_TOLERANCE_FRACTION)
@@ -129,11 +128,7 @@ def run(args) -> int:
         options["max_area"] = args.max_area
     rig, build_report = build_from_drawing(drawing, args.reference, **options)
     _relative_sources(rig, out)
-    report = validate(rig)
-    if not report.ok:
-        for issue in report.errors:
-            print(f"nwaymorph build: {issue.pointer}: {issue.code} {issue.message}", file=sys.stderr)
-        print("nwaymorph build: the built rig does not validate; nothing written", file=sys.stderr)
+    if refuse_invalid(rig, "build", "the built rig"):
         return 1
     _write(rig, out, embed_source)
     s = rig_summary(rig)

@@ -12,10 +12,9 @@ back to RIG (or to -o OUT) only if it still validates. An .svg rig is updated in
 
 from __future__ import annotations
 
-import sys
-
 from ..errors import NwaymorphError
 from ..model import EASINGS, INTERPOLATIONS, Path, PathKey
+from ._checks import refuse_invalid
 from .pose import _point_arg
 
 
@@ -55,7 +54,6 @@ def _times(args, n):
 
 def run(args) -> int:
     from .. import load, save
-    from ..validate import validate
 
     rig = load(args.rig)
     if args.add is None and args.remove is None:
@@ -83,14 +81,8 @@ def run(args) -> int:
         rig.paths.append(Path(args.add, keys, name=args.name, fps=args.fps, loop=args.loop,
                               interpolation=args.interpolation))
         what = f"added path {args.add!r} ({len(keys)} keys, {times[-1] - times[0]:g} s)"
-    report = validate(rig)
-    if not report.ok:
-        for issue in report.errors:
-            print(f"nwaymorph path: {issue.pointer}: {issue.code} {issue.message}", file=sys.stderr)
-        print("nwaymorph path: the rig would not validate; nothing written", file=sys.stderr)
+    if refuse_invalid(rig, "path"):
         return 1
-    for issue in report.warnings:
-        print(f"nwaymorph path: warning: {issue.pointer}: {issue.code} {issue.message}", file=sys.stderr)
     out = args.output or args.rig
     save(rig, out)
     print(f"{out}: {what}")
