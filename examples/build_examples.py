@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 import nwaymorph_fmt as nwm
-from nwaymorph_fmt.formats.drawing import build_from_drawing, import_drawings
+from nwaymorph_fmt.formats.drawing import build_from_drawing, import_drawings, relative_sources
 
 HERE = Path(__file__).resolve().parent
 FORMATS = {"lottie": ".lottie.json", "svg": ".svg", "spritesheet": ".png", "gif": ".gif"}
@@ -103,6 +103,7 @@ def build(example: Example) -> nwm.Rig:
     if example.finish is not None:
         rig = example.finish(rig)
     rig.paths = list(example.paths)
+    relative_sources(rig, example.rig_path)
     report = nwm.validate(rig)
     if not report.ok:
         raise SystemExit(f"{example.name}: the built rig does not validate: {report.errors[:3]}")

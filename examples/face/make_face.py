@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from drawing_kit import ellipse, hex_color, polar_shape, smooth_closed_path, write_layers_svg  # noqa: E402
+from drawing_kit import hex_color, polar_shape, smooth_closed_path, write_layers_svg  # noqa: E402
 
 SKIN = {"fill": hex_color((0.98, 0.82, 0.68)), "stroke": hex_color((0.45, 0.25, 0.15)), "stroke-width": "3"}
 EYE = {"fill": hex_color((0.15, 0.12, 0.2)), "stroke": "none"}

@@ -4,7 +4,6 @@ import pytest
 
 import nwaymorph_fmt as nwm
 
-from ..conftest import DATA
 
 DRAWING = b"""<?xml version="1.0" encoding="UTF-8" standalone="no"?>
 <!-- Created with Inkscape (http://www.inkscape.org/) -->

@@ -13,7 +13,6 @@ Examples:
 
 from __future__ import annotations
 
-import os
 import sys
 import time
 from pathlib import Path
@@ -21,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import DrawingImportError
-from ..formats.drawing import build_from_drawing, import_drawings
+from ..formats.drawing import build_from_drawing, import_drawings, relative_sources
 from ._checks import refuse_invalid
 
 __all__ = ["add_args", "run", "rig_summary"]
@@ -106,17 +105,6 @@ def _write(rig, out, embed_source):
     write_bytes_atomic(out, embed_rig(data, dumps_rig(rig), name, rig.asset.version))
 
 
-def _relative_sources(rig, out):
-    """Pose sources relative to the rig file's folder (as the format asks), in POSIX form."""
-    base = out.resolve().parent
-    for pose in rig.poses:
-        if pose.source is not None and pose.source.file and not pose.source.file.startswith("<"):
-            try:
-                pose.source.file = Path(os.path.relpath(Path(pose.source.file).resolve(), base)).as_posix()
-            except ValueError:  # another drive on Windows: keep the name only
-                pose.source.file = Path(pose.source.file).name
-
-
 def run(args) -> int:
     start = time.perf_counter()
     out, embed_source = _check_args(args)
@@ -127,7 +115,7 @@ def run(args) -> int:
     if args.max_area is not None:
         options["max_area"] = args.max_area
     rig, build_report = build_from_drawing(drawing, args.reference, **options)
-    _relative_sources(rig, out)
+    relative_sources(rig, out)
     if refuse_invalid(rig, "build", "the built rig"):
         return 1
     _write(rig, out, embed_source)

@@ -20,7 +20,6 @@ Each deformed part needs at least two handles.
 
 from __future__ import annotations
 
-import copy
 import json
 import sys
 

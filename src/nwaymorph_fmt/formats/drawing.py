@@ -31,6 +31,7 @@ from ..errors import DrawingImportError, LimitError
 from ..model import Canvas, Image, PoseSource, Style, Texture
 
 __all__ = [
+    "relative_sources",
     "Marker",
     "DrawnTexture",
     "DrawnPart",
@@ -567,6 +568,22 @@ def build_from_drawing(drawing: Drawing, reference: str | None = None, **options
                   styles={p: list(v) for p, v in inputs["styles"].items()})
     rig, report = build_rig_with_report(outlines, inputs["positions"], markers, **kwargs)
     return apply_drawing(rig, drawing), report
+
+
+def relative_sources(rig, rig_path):
+    """Make pose source files relative to ``rig_path``'s folder, in POSIX form (in place).
+
+    The format asks for relative references, so a rig file does not carry the machine's folders
+    and still finds its drawings when the folder moves.
+    """
+    base = Path(rig_path).resolve().parent
+    for pose in rig.poses:
+        if pose.source is not None and pose.source.file and not pose.source.file.startswith("<"):
+            try:
+                pose.source.file = Path(os.path.relpath(Path(pose.source.file).resolve(), base)).as_posix()
+            except ValueError:  # another drive on Windows: keep the name only
+                pose.source.file = Path(pose.source.file).name
+    return rig
 
 
 def drawing_to_rig(drawing: Drawing, reference: str | None = None, **options):
