@@ -24,23 +24,15 @@ from .lottie_svg_clips import (
 )
 from .lottie_svg_reference import compare
 
-CHROMIUM = "/usr/bin/chromium"
-FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update",
-         "--disable-sync", "--no-first-run"]
 SIZE = (200, 200)
 MAD, OFF = 6.0, 0.04
 
 
 @pytest.fixture(scope="module")
-def page():
-    from playwright.sync_api import sync_playwright
-
-    with sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=CHROMIUM, args=FLAGS)
-        try:
-            yield browser.new_page(viewport={"width": SIZE[0], "height": SIZE[1]})
-        finally:
-            browser.close()
+def page(chromium_browser):
+    pg = chromium_browser.new_page(viewport={"width": SIZE[0], "height": SIZE[1]})
+    yield pg
+    pg.close()
 
 
 def _clip(kind):
