@@ -386,7 +386,10 @@ def test_size_and_scale_place_the_canvas_like_the_renderer(size, scale):
     clip = _clip("textured")
     doc, _ = lottie_document(clip, {"size": size, "scale": scale})
     assert_valid(doc)
-    assert doc["layers"][0]["ty"] == 0 and doc["assets"][-1]["id"] == "canvas"  # a precomp
+    # placed by a parent null, last in the list; no precomposition
+    placement = doc["layers"][-1]
+    assert placement["ty"] == 3 and placement["nm"] == "canvas" and "parent" not in placement
+    assert all(x["parent"] for x in doc["layers"][:-1]) and not any(x["ty"] == 0 for x in doc["layers"])
     f = len(clip.frames) - 1
     ref = render_frame(clip.rig, clip.frames[f], size=size, scale=scale)
     assert (doc["w"], doc["h"]) == (ref.shape[1], ref.shape[0])
@@ -395,3 +398,27 @@ def test_size_and_scale_place_the_canvas_like_the_renderer(size, scale):
         assert mad < MAD and off < OFF, (player, mad, off)
     with pytest.raises(ExportError):
         LottieOptions(scale=0)
+
+
+def test_size_shows_what_lies_outside_the_canvas(square_path):
+    # regression: a precomposition clipped the square's corner at x = -10 (canvas units) that
+    # the renderer draws in the letterbox; the players now show it too
+    import nwaymorph_fmt as nwm
+    from nwaymorph_fmt.anim import bake
+    from nwaymorph_fmt.render import render_frame
+
+    rig = nwm.load(square_path)
+    clip = bake(rig, "go")
+    f, size = len(clip.frames) - 1, (300, 200)
+    assert clip.frames[f].parts["square"].vertices[:, 0].min() < -5
+    ref = render_frame(rig, clip.frames[f], size=size)
+    margin = np.zeros(ref.shape[:2], dtype=bool)
+    margin[:, :24] = True  # left of the canvas: it starts at x = 25 (scale 200/120)
+    drawn = margin & (ref[..., 3] > 200)
+    assert drawn.sum() > 300
+    data = encode_lottie(lottie_document(clip, {"size": size})[0])
+    for player in PLAYERS:
+        img = lottie_frames(data, [f], size, player=player)[0]
+        assert (img[..., 3][drawn] > 200).mean() > 0.98, player
+        mad, off = compare(img, ref)
+        assert mad < 1.0 and off < 0.005, (player, mad, off)

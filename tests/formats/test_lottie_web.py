@@ -35,6 +35,7 @@ NODE_MODULES = DATA / "js" / "node_modules"
 LOTTIE_JS = NODE_MODULES / "lottie-web" / "build" / "player" / "lottie.min.js"
 RENDERERS = ("svg", "canvas")
 FACE = EXAMPLES / "face" / "face.rig.json"
+SQUARE = DATA / "rigs" / "valid" / "square.json"
 
 PAGE = "<!doctype html><html><body style='margin:0;background:transparent'><div id='stage'></div></body></html>"
 LOAD = """({json, renderer}) => {
@@ -117,13 +118,18 @@ def case(name) -> Case:
         return Case(shared_clip(name), {"mode": "layers"}, (200, 200), reference=name)
     if name == "frames":  # a flipbook of embedded PNGs switched by opacity holds
         return Case(shared_clip("vector"), {"mode": "frames"}, (200, 200), reference="vector")
+    if name == "textured-placed":  # fitted into another size: nulls parented to the placement null
+        return Case(shared_clip("textured"), {"mode": "layers", "size": (300, 150)}, (300, 150))
+    if name == "square-placed":  # a corner outside the canvas shows in the letterbox, as in ours
+        rig = nwm.load(SQUARE)
+        return Case(bake(rig, "go"), {"size": (300, 200)}, (300, 200))
     if name == "face":  # a real example rig along its path
         rig = nwm.load(FACE)
         return Case(bake(rig, "expressions"), {"base_dir": str(FACE.parent)}, canvas_size(rig), str(FACE.parent))
     raise KeyError(name)
 
 
-CASES = ("vector", "textured", "frames", "face")
+CASES = ("vector", "textured", "frames", "textured-placed", "square-placed", "face")
 
 
 def test_lottie_web_is_the_pinned_version(player):

@@ -45,7 +45,7 @@ class LottieOptions:
         Folder that relative texture references resolve against (the rig file's folder).
     size : (int, int) or None
         Composition width and height; the canvas is fitted into it (uniform scale, centred)
-        as the renderer does, through a precomposition layer. ``None``: the canvas (times
+        as the renderer does, through a parent null layer. ``None``: the canvas (times
         ``scale``) rounded up.
     scale : float or None
         Pixels per canvas unit.

@@ -270,11 +270,15 @@ def frame_sequence_document(name, fps, frames, pngs, width, height):
 def placed(doc, width, height, scale, offset):
     """``doc`` moved into a ``width`` x ``height`` composition: ``pixel = canvas * scale + offset``.
 
-    The original layers become a precomposition asset shown by one precomp layer (``ty`` 0)
-    with that scale and position; the asset and layer ids inside are kept.
+    A null layer (``nm`` "canvas", last in the list) carries that scale and position and
+    becomes the parent of every layer without a parent (the transform nulls of textured
+    triangles included), so what lies outside the canvas but inside the composition shows,
+    as in the renderer and the SVG export; a precomposition would clip it to the canvas.
+    Layer and asset ids are kept.
     """
-    inner = {"id": "canvas", "nm": doc["nm"], "layers": doc["layers"]}
+    ind = max((layer["ind"] for layer in doc["layers"]), default=0) + 1
+    layers = [layer if "parent" in layer else {**layer, "parent": ind} for layer in doc["layers"]]
     ks = _ks(p=static(rounded(offset, POS)), s=static(rounded([100.0 * scale, 100.0 * scale], SCALE)))
-    layer = {"ddd": 0, "ind": 1, "ty": 0, "nm": "canvas", "refId": "canvas", "sr": 1, "ks": ks, "ao": 0,
-             "w": doc["w"], "h": doc["h"], "ip": 0, "op": doc["op"], "st": 0, "bm": 0}
-    return {**doc, "w": int(width), "h": int(height), "assets": doc["assets"] + [inner], "layers": [layer]}
+    null = {"ddd": 0, "ind": ind, "ty": 3, "nm": "canvas", "sr": 1, "ks": ks, "ao": 0,
+            "ip": 0, "op": doc["op"], "st": 0, "bm": 0}
+    return {**doc, "w": int(width), "h": int(height), "layers": layers + [null]}
