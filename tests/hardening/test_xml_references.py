@@ -12,7 +12,6 @@ from nwaymorph_fmt.errors import NwaymorphError
 from nwaymorph_fmt.formats.svg_import import read_svg
 from nwaymorph_fmt.io.svg_embed import embed_rig
 
-from ..conftest import DATA
 
 NS = ('xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink" '
       'xmlns:xi="http://www.w3.org/2001/XInclude"')

@@ -13,7 +13,6 @@ Examples:
 
 from __future__ import annotations
 
-import os
 import sys
 import time
 from pathlib import Path
@@ -21,7 +20,8 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import DrawingImportError
-from ..formats.drawing import build_from_drawing, import_drawings
+from ..formats.drawing import build_from_drawing, import_drawings, relative_sources
+from ._checks import refuse_invalid
 
 __all__ = ["add_args", "run", "rig_summary"]
 
@@ -119,20 +119,7 @@ def _write(rig, out, embed_source):
     write_bytes_atomic(out, embed_rig(data, dumps_rig(rig), name, rig.asset.version))
 
 
-def _relative_sources(rig, out):
-    """Pose sources relative to the rig file's folder (as the format asks), in POSIX form."""
-    base = out.resolve().parent
-    for pose in rig.poses:
-        if pose.source is not None and pose.source.file and not pose.source.file.startswith("<"):
-            try:
-                pose.source.file = Path(os.path.relpath(Path(pose.source.file).resolve(), base)).as_posix()
-            except ValueError:  # another drive on Windows: keep the name only
-                pose.source.file = Path(pose.source.file).name
-
-
 def run(args) -> int:
-    from ..validate import validate
-
     start = time.perf_counter()
     out, embed_source = _check_args(args)
     limits = {k: getattr(args, k, None) for k in ("max_bytes", "max_vertices", "max_elements", "max_pixels")}
@@ -145,12 +132,8 @@ def run(args) -> int:
     if args.max_outline_points is not None:
         options["max_outline_points"] = args.max_outline_points
     rig, build_report = build_from_drawing(drawing, args.reference, **options)
-    _relative_sources(rig, out)
-    report = validate(rig)
-    if not report.ok:
-        for issue in report.errors:
-            print(f"nwaymorph build: {issue.pointer}: {issue.code} {issue.message}", file=sys.stderr)
-        print("nwaymorph build: the built rig does not validate; nothing written", file=sys.stderr)
+    relative_sources(rig, out)
+    if refuse_invalid(rig, "build", "the built rig"):
         return 1
     _write(rig, out, embed_source)
     s = rig_summary(rig)

@@ -64,6 +64,10 @@ class _State:
         self.locked = np.asarray(locked, dtype=bool).copy()
         self.tol = float(tolerance)
         self.eps = float(eps)
+        # enclosure is tested much tighter than the other predicates: an original point may
+        # lie outside a new edge by round-off only (1e-12 of its outline's size)
+        self.eps_in = [1e-12 * max(float(np.hypot(*(o.max(axis=0) - o.min(axis=0)))), 1e-300)
+                       for o in self.orig]
         m = self.pos.shape[1]
         self.nxt = np.roll(np.arange(m), -1)
         self.prv = np.roll(np.arange(m), 1)
@@ -155,8 +159,8 @@ class _State:
         qp = q[:, None, :, :] - options[:, :, None, :]                       # (K, 3, L, 2)
         c1 = d1[..., 0:1] * qu[..., 1] - d1[..., 1:2] * qu[..., 0]           # (K, 3, L)
         c2 = d2[..., 0:1] * qp[..., 1] - d2[..., 1:2] * qp[..., 0]
-        s1 = c1 >= -self.eps * l1[..., None]
-        s2 = c2 >= -self.eps * l2[..., None]
+        s1 = c1 >= -self.eps_in[i] * l1[..., None]
+        s2 = c2 >= -self.eps_in[i] * l2[..., None]
         convex = (d1[..., 0] * d2[..., 1] - d1[..., 1] * d2[..., 0]) > 0      # (K, 3)
         inside = np.where(convex[..., None], s1 & s2, s1 | s2).all(axis=-1)
         t1 = np.clip(np.sum(qu * d1[:, :, None], axis=-1) / np.maximum(l1 * l1, 1e-300)[..., None], 0, 1)
@@ -235,25 +239,30 @@ class _State:
             ok[owner[si[hits]]] = False
         return ok
 
+    def _nearest_param(self, i, pu, pw, point):
+        """Parameter in (pu, pw) of the point of original polyline ``i`` nearest to ``point``."""
+        n = self.n[i]
+        if pw <= pu:
+            pw += n
+        ks = np.arange(int(np.floor(pu)), int(np.ceil(pw)))
+        a, b = self.orig[i][ks % n], self.orig[i][(ks + 1) % n]
+        d = b - a
+        t = np.clip(np.sum((point - a) * d, axis=1) / np.maximum(np.sum(d * d, axis=1), 1e-300), 0, 1)
+        x = np.clip(ks + t, pu, pw)
+        dist = np.hypot(*(a + t[:, None] * d - point).T)
+        best = float(x[int(np.argmin(dist))])
+        margin = 1e-6 * (pw - pu)
+        return float(np.mod(np.clip(best, pu + margin, pw - margin), n))
+
     def apply(self, a, survivor, new):
         b = self.nxt[a]
         gone = b if survivor == a else a
         u, w = self.prv[a], self.nxt[b]
         self.pos[:, survivor] = new
-        # the survivor's parameter follows its new position: the covered original point
-        # nearest to it (strictly between the neighbours' parameters, so the order holds)
+        # the survivor's parameter follows its new position: that of the nearest point of the
+        # original polyline between the neighbours' parameters (kept strictly between them)
         for i in range(self.pos.shape[0]):
-            n = self.n[i]
-            pu, pw = self.par[i, u], self.par[i, w]
-            span = pw - pu if pw > pu else pw + n - pu
-            lo = int(np.floor(pu)) + 1
-            hi = int(np.ceil(pu + span)) - 1
-            if hi < lo:
-                continue
-            idx = np.arange(lo, hi + 1)
-            pts = self.orig[i][idx % n]
-            k = int(np.argmin(np.hypot(*(pts - new[i]).T)))
-            self.par[i, survivor] = float(idx[k] % n)
+            self.par[i, survivor] = self._nearest_param(i, self.par[i, u], self.par[i, w], new[i])
         self.alive[gone] = False
         self.count -= 1
         if gone == b:
