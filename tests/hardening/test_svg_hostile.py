@@ -173,3 +173,14 @@ def test_rig_svg_reader_refuses_deep_or_huge_xml_and_ignores_the_drawing_size(bo
     # XML_NODE_TOO_LARGE is not (yet) a validator issue code (docs/validation.md): reported as unreadable
     assert not report.readable and report.issues[0].code in (code, "FILE_NOT_READABLE")
     assert "limit" in report.issues[0].message
+
+
+@pytest.mark.parametrize("position", ["+", "1e,2", "-,.", "1,2,3", "nan,0"])
+def test_bad_pose_position_is_a_located_attribute_error(position):
+    # found by benchmarks/fuzz.py: "+" passed the character check and float() raised ValueError
+    data = (f'<svg {NS} xmlns:inkscape="http://www.inkscape.org/namespaces/inkscape" '
+            f'xmlns:nwaymorph="urn:nwaymorph:rig:1"><g inkscape:groupmode="layer" nwaymorph:position="{position}">'
+            '<rect width="5" height="5"/></g></svg>').encode()
+    with pytest.raises(NwaymorphError) as info:
+        read_svg(data)
+    assert info.value.code == "BAD_ATTRIBUTE" and info.value.line == 1

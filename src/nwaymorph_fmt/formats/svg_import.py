@@ -585,7 +585,10 @@ def _position(ctx, el, where):
     text = el.get(f"{_NWM}position")
     if text is None:
         return None
-    values = _numbers(text.replace(";", " ")) if re.fullmatch(r"[\s,;0-9eE.+-]+", text) else []
+    try:
+        values = _numbers(text.replace(";", " ")) if re.fullmatch(r"[\s,;0-9eE.+-]+", text) else []
+    except ValueError:  # e.g. "+" or "1e": the right characters, not numbers (found by fuzzing)
+        values = []
     if len(values) != 2 or not all(math.isfinite(v) for v in values):
         raise ctx.error(f"{where}: nwaymorph:position={text!r} is not 'u,v'", None, "BAD_ATTRIBUTE",
                         line=el.sourceline)
