@@ -14,7 +14,10 @@ the time from the pointer event (``event.timeStamp``) to
 
 Baselines measured in the same run, for the ratios: ``solve`` (``Interpolator.frame`` in
 Python), ``fetch`` (``GET /api/frame`` timed in the page: HTTP + solve + JSON, no drawing) and
-``draw`` (redrawing a received frame, no request). Target: ``drawn`` median and 95th
+``draw`` (redrawing a received frame, no request); for textured rigs also where a WebGL redraw
+goes (``draw_breakdown``: JS preparation, GL upload + draw up to ``gl.finish``, compositing the GL
+canvas into the 2D preview) and the same moves on the canvas-2D fallback (``?webgl=0``), with
+the ratio of its ``drawn`` median to WebGL's. Target: ``drawn`` median and 95th
 percentile under 16 ms for 2k triangles.
 """
 
@@ -38,8 +41,9 @@ import nwaymorph_fmt as nwm  # noqa: E402
 from nwaymorph_fmt.studio import StudioSession  # noqa: E402
 
 CHROMIUM = "/usr/bin/chromium"
-ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-        "--disable-component-update", "--disable-sync", "--no-first-run"]
+# WebGL on ANGLE + SwiftShader (software); --disable-gpu leaves WebGL on (tests/studio/conftest.py)
+ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
+        "--disable-background-networking", "--disable-component-update", "--disable-sync", "--no-first-run"]
 
 
 def build_rig(triangles, textured, folder):
@@ -75,6 +79,57 @@ def stats(ms):
             "n": int(len(a))}
 
 
+_FETCH = """async (pts) => {
+    const out = [];
+    for (const [u, v] of pts) {
+        const t0 = performance.now();
+        await (await fetch(`/api/frame?u=${u}&v=${v}&mode=rigid&shear=1&precision=3`)).json();
+        out.push(performance.now() - t0);
+    }
+    return out; }"""
+
+_DRAW = """() => { const out = [];
+    for (let i = 0; i < 100; i++) { const t0 = performance.now(); window.studio.drawPreview();
+                                   out.push(performance.now() - t0); }
+    return out; }"""
+
+# where a WebGL redraw goes: JS preparation (skirt, buffers), GL upload + draw (gl.finish), and
+# drawing the GL canvas into the 2D preview inside the outline clip (the readback)
+_PROFILE = """() => { const gl = window.studio.state.gl, out = {prepare: [], gl: [], composite: []};
+    gl.profile = true;
+    for (let i = 0; i < 100; i++) { window.studio.drawPreview(); for (const k in out) out[k].push(gl.timing[k]); }
+    gl.profile = false;
+    return out; }"""
+
+
+def measure(browser, url, pts, textured, query=""):
+    """Latencies of one page: pointer moves, then the fetch and draw baselines."""
+    page = browser.new_page(viewport={"width": 1280, "height": 900})
+    page.goto(url + query)
+    page.evaluate("() => window.studio.ready")
+    if textured:
+        page.wait_for_function("() => Object.values(window.studio.state.images).length > 0 && "
+                               "Object.values(window.studio.state.images).every((im) => im.ready)")
+    box = page.locator("#space").bounding_box()
+    page.evaluate("() => { window.studio.state.latencies = []; window.studio.state.painted = []; }")
+    for u, v in pts:
+        x, y = page.evaluate("([u, v]) => window.studio.toScreen(u, v)", [float(u), float(v)])
+        n = page.evaluate("() => window.studio.state.painted.length")
+        page.mouse.move(box["x"] + x, box["y"] + y)
+        page.wait_for_function("(n) => window.studio.state.painted.length > n", arg=n)
+    out = {"renderer": page.evaluate("() => window.studio.renderer"),
+           "preview_px": page.evaluate("() => [document.getElementById('preview').width, "
+                                       "document.getElementById('preview').height]"),
+           "drawn": stats(page.evaluate("() => window.studio.state.latencies")),
+           "next_frame": stats(page.evaluate("() => window.studio.state.painted")),
+           "fetch": stats(page.evaluate(_FETCH, pts[:100].tolist())),
+           "draw": stats(page.evaluate(_DRAW))}
+    if textured and out["renderer"] != "canvas2d":
+        out["draw_breakdown"] = {k: stats(v) for k, v in page.evaluate(_PROFILE).items()}
+    page.close()
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--triangles", type=int, default=2000)
@@ -104,50 +159,33 @@ def main():
             url = server.stdout.readline().split(" at ")[1].split()[0]
             with sync_playwright() as pw:
                 browser = pw.chromium.launch(executable_path=CHROMIUM, args=ARGS)
-                page = browser.new_page(viewport={"width": 1280, "height": 900})
-                page.goto(url)
-                page.evaluate("() => window.studio.ready")
-                if args.textured:
-                    page.wait_for_function("() => Object.values(window.studio.state.images).length > 0 && "
-                                           "Object.values(window.studio.state.images).every((im) => im.ready)")
-                box = page.locator("#space").bounding_box()
-                page.evaluate("() => { window.studio.state.latencies = []; window.studio.state.painted = []; }")
-                for u, v in pts:
-                    x, y = page.evaluate("([u, v]) => window.studio.toScreen(u, v)", [float(u), float(v)])
-                    n = page.evaluate("() => window.studio.state.painted.length")
-                    page.mouse.move(box["x"] + x, box["y"] + y)
-                    page.wait_for_function("(n) => window.studio.state.painted.length > n", arg=n)
-                drawn = page.evaluate("() => window.studio.state.latencies")
-                painted = page.evaluate("() => window.studio.state.painted")
-                fetch = page.evaluate("""async (pts) => {
-                    const out = [];
-                    for (const [u, v] of pts) {
-                        const t0 = performance.now();
-                        await (await fetch(`/api/frame?u=${u}&v=${v}&mode=rigid&shear=1&precision=3`)).json();
-                        out.push(performance.now() - t0);
-                    }
-                    return out; }""", pts[:100].tolist())
-                draw = page.evaluate("""() => { const out = [];
-                    for (let i = 0; i < 100; i++) { const t0 = performance.now(); window.studio.drawPreview();
-                                                   out.push(performance.now() - t0); }
-                    return out; }""")
+                page = measure(browser, url, pts, args.textured)
+                # the same moves with WebGL off: the canvas-2D drawing, as the baseline
+                fallback = measure(browser, url, pts, args.textured, "?webgl=0") if args.textured else None
                 browser.close()
         finally:
             server.send_signal(signal.SIGINT)
             server.wait(timeout=10)
+    drawn_median = page["drawn"]["median_ms"]
     result = {
         "benchmark": "studio pointer-to-frame latency",
         "triangles": tri_count, "poses": 4, "textured": args.textured, "moves": args.moves,
-        "drawn": stats(drawn), "next_frame": stats(painted),
-        "baselines": {"solve": stats(solve), "fetch": stats(fetch), "draw": stats(draw)},
+        "renderer": page["renderer"], "preview_px": page["preview_px"],
+        "drawn": page["drawn"], "next_frame": page["next_frame"],
+        "baselines": {"solve": stats(solve), "fetch": page["fetch"], "draw": page["draw"]},
         "ratios": {
-            "drawn_over_solve": round(float(np.median(drawn) / np.median(solve)), 2),
-            "drawn_over_fetch": round(float(np.median(drawn) / np.median(fetch)), 2),
+            "drawn_over_solve": round(drawn_median / float(np.median(solve)), 2),
+            "drawn_over_fetch": round(drawn_median / page["fetch"]["median_ms"], 2),
         },
         "target_ms": 16.0,
-        "meets_target": bool(np.percentile(drawn, 95) < 16.0),
+        "meets_target": bool(page["drawn"]["p95_ms"] < 16.0),
         "machine": machine(),
     }
+    if "draw_breakdown" in page:
+        result["baselines"]["draw_breakdown"] = page["draw_breakdown"]
+    if fallback is not None:
+        result["baselines"]["canvas2d"] = {k: fallback[k] for k in ("renderer", "drawn", "next_frame", "draw")}
+        result["ratios"]["canvas2d_drawn_over_drawn"] = round(fallback["drawn"]["median_ms"] / drawn_median, 2)
     print(json.dumps(result, indent=2))
 
 

@@ -12,8 +12,12 @@ from nwaymorph_fmt.studio import StudioServer, StudioSession
 ROOT = Path(__file__).resolve().parents[2]
 STRIP = ROOT / "examples" / "strip" / "strip.json"
 CHROMIUM = "/usr/bin/chromium"
-CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-                 "--disable-component-update", "--disable-sync", "--no-first-run"]
+# WebGL without a GPU: ANGLE on SwiftShader (software Vulkan), allowed explicitly (Chromium
+# otherwise keeps the software fallback only while it is not deprecated; Playwright happens to
+# add --enable-unsafe-swiftshader too). --disable-gpu does not turn WebGL off here (checked:
+# the page still gets "ANGLE (Google, Vulkan 1.3.0 (SwiftShader Device ...))"); --use-gl=swiftshader does.
+CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
+                 "--disable-background-networking", "--disable-component-update", "--disable-sync", "--no-first-run"]
 
 
 @pytest.fixture

@@ -204,32 +204,86 @@ def test_a_page_of_another_origin_cannot_write(browser, server, session, rig_fil
     assert not any('"PUT /api/rig' in ln and '" 200 ' in ln for ln in lines)
 
 
-@pytest.mark.parametrize("point", [(-1.0, 0.0), (-0.5, 0.0), (0.3, 0.4)])
-def test_textured_preview_matches_nwaymorph_pose(browser, tmp_path, point):
+def shown_at(browser, rig_file, point, query=""):
+    """Open the studio on ``rig_file`` (page URL + ``query``), move to ``point``: the renderer the
+    page chose, the frame's exact point and the preview's pixels."""
     from nwaymorph_fmt.studio import StudioServer, StudioSession
 
-    from .rigs import textured_strip
-
-    rig_file = textured_strip(tmp_path)
     srv = StudioServer(StudioSession(rig_file)).start()
     ctx = browser.new_context(viewport={"width": 1280, "height": 900})
+    errors = []
     try:
         page = ctx.new_page()
-        page.goto(srv.url)
+        page.on("pageerror", lambda exc: errors.append(str(exc)))
+        page.goto(srv.url + query)
         page.evaluate("() => window.studio.ready")
         move_to(page, *point)
         page.wait_for_function("() => Object.values(window.studio.state.images).every((im) => im.ready)")
         page.evaluate("() => window.studio.drawPreview()")
         at = tuple(page.evaluate("() => window.studio.state.frame.point"))
+        renderer = page.evaluate("() => window.studio.renderer")
+        if renderer != "canvas2d":  # the textures' filtering this frame (trilinear when minified)
+            renderer += page.evaluate("() => window.studio.state.gl.trilinear ? '+mipmaps' : ''")
         shown = preview_pixels(page)
     finally:
         ctx.close()
         srv.stop()
-    expected = pose_png(rig_file, at, tmp_path / "pose.png")
+    assert not errors, errors
+    return renderer, at, shown
+
+
+def compare(shown, expected):
+    """Coverage IoU and mean colour difference (out of 255) where both cover."""
     cover, truth = coverage(shown), coverage(expected)
-    assert iou(cover, truth) > 0.99  # measured 0.998-0.999
     both = cover & truth
-    assert np.abs(shown[both][:, :3].astype(int) - expected[both].astype(int)).mean() < 4  # measured 0.7-1.3
+    if not both.any():
+        return iou(cover, truth), float("inf")
+    return iou(cover, truth), np.abs(shown[both][:, :3].astype(int) - expected[both].astype(int)).mean()
+
+
+# WebGL through SwiftShader (the flags in conftest.py), and the canvas-2D fallback (?webgl=0)
+RENDERERS = [("", "webgl2"), ("?webgl=0", "canvas2d")]
+
+
+@pytest.mark.parametrize("query,renderer", RENDERERS, ids=["webgl", "canvas2d"])
+@pytest.mark.parametrize("point,resolution,filtering", [
+    ((0.0, 0.0), 1, ""),  # the rest pose at 1:1: no texel is minified, bilinear
+    ((-1.0, 0.0), 1, None), ((-0.5, 0.0), 1, None), ((0.3, 0.4), 1, None),  # curls compress the inner side
+    ((-0.5, 0.0), 3, "+mipmaps"),  # images 3x their declared size: minified, trilinear
+])
+def test_textured_preview_matches_nwaymorph_pose(browser, tmp_path, point, resolution, filtering, query, renderer):
+    from .rigs import textured_strip
+
+    rig_file = textured_strip(tmp_path, resolution)
+    used, at, shown = shown_at(browser, rig_file, point, query)
+    assert used.removesuffix("+mipmaps") == renderer
+    if filtering is not None and renderer != "canvas2d":
+        assert used == renderer + filtering
+    overlap, diff = compare(shown, pose_png(rig_file, at, tmp_path / "pose.png"))
+    print(f"{renderer} {point} x{resolution}: IoU {overlap:.4f}, mean difference {diff:.2f}")
+    assert overlap > 0.99  # measured 0.998-0.999 (both renderers)
+    assert diff < 4  # measured 0.4-0.5 (WebGL), 0.6-1.3 (canvas 2D)
+    # the comparison can fail: another point of the pose space does not match
+    wrong_overlap, wrong_diff = compare(shown, pose_png(rig_file, (1.0, 0.0), tmp_path / "other.png"))
+    assert wrong_overlap < 0.9 or wrong_diff > 10
+
+
+@pytest.mark.parametrize("query,renderer", RENDERERS, ids=["webgl", "canvas2d"])
+def test_mixed_rig_keeps_the_draw_order(browser, tmp_path, query, renderer):
+    from .rigs import mixed_strip
+
+    rig_file = mixed_strip(tmp_path)
+    used, at, shown = shown_at(browser, rig_file, (-0.5, 0.2), query)
+    assert used.removesuffix("+mipmaps") == renderer
+    expected = pose_png(rig_file, at, tmp_path / "pose.png")
+    overlap, diff = compare(shown, expected)
+    print(f"mixed {renderer}: IoU {overlap:.4f}, mean difference {diff:.2f}")
+    assert overlap > 0.99  # measured 0.9985
+    assert diff < 4  # measured 1.2 (WebGL), 1.4 (canvas 2D)
+    # the order matters: with the parts' order reversed the picture differs where they overlap
+    reversed_file = mixed_strip(tmp_path / "rev", reverse=True)
+    _, rdiff = compare(shown, pose_png(reversed_file, at, tmp_path / "rev.png"))
+    assert rdiff > 3 * max(diff, 1)
 
 
 def test_export_a_path_from_the_page(page, rig_file):

@@ -5,7 +5,7 @@
 
 const S = {
   rig: null, info: null, poseIds: [], colors: [], field: null, fieldImage: null,
-  mode: "rigid", shear: true, frame: null, images: {}, thumbs: {},
+  mode: "rigid", shear: true, frame: null, images: {}, thumbs: {}, gl: null,
   selected: -1, dirty: false,
   want: null, inflight: false, frameCount: 0, latencies: [], painted: [],
   drag: null, armed: false, recording: null, pointer: null,
@@ -201,42 +201,71 @@ function drawTexturedMesh(ctx, img, tris, uv, verts, grow) {
 // alpha = weight, and the sum is clipped to the part's outline.
 function textured(part) { return Object.values(part.shapes).some((sh) => sh && sh.texture); }
 
-function drawTextures(ctx, part, pf) {
-  const W = ctx.canvas.width, H = ctx.canvas.height, m = ctx.getTransform();
+// The poses that take part in a textured part's blend: [{pose, tex, asset, img, w}], weights
+// clipped at 0 and renormalised; poses whose image is not loaded yet are left out.
+function texturePasses(part, pf) {
   const passes = [];
   let total = 0;
   S.poseIds.forEach((pid) => {
     const tex = part.shapes[pid] && part.shapes[pid].texture;
     const w = Math.max(0, pf.texture_weights[pid] || 0);
-    if (tex) { passes.push([tex, w]); total += w; }
+    if (tex) { passes.push({ pose: pid, tex, w }); total += w; }
   });
-  if (total <= 0) return;
+  if (total <= 0) return [];
+  const out = [];
+  for (const p of passes) {
+    p.w /= total;
+    if (!(p.w > 0)) continue;
+    p.img = image(p.tex.image);
+    p.asset = (S.rig.images || []).find((a) => a.id === p.tex.image);
+    if (p.img && p.asset) out.push(p);
+  }
+  return out;
+}
+
+// the blended mesh, drawn by `draw(target canvas size, transform)` into a canvas; clipped to the
+// part's outline (anti-aliased) when composited, like the renderer's outline clip
+function compositeClipped(ctx, part, pf, src, box) {
+  ctx.save();
+  outline(ctx, part, pf.vertices);
+  ctx.clip("evenodd");
+  ctx.setTransform(1, 0, 0, 1, 0, 0);
+  if (box) ctx.drawImage(src, box[0], box[1], box[2], box[3], box[0], box[1], box[2], box[3]);
+  else ctx.drawImage(src, 0, 0);
+  ctx.restore();
+}
+
+function drawTextures(ctx, part, pf) {
+  const W = ctx.canvas.width, H = ctx.canvas.height, m = ctx.getTransform();
+  const passes = texturePasses(part, pf);
+  if (!passes.length) return;
+  if (S.gl && !S.gl.lost) {
+    const box = S.gl.draw(part, pf, passes, W, H, m);
+    if (!box) return;
+    const t0 = S.gl.profile ? performance.now() : 0;
+    compositeClipped(ctx, part, pf, S.gl.canvas, box);
+    if (S.gl.profile) S.gl.timing.composite = performance.now() - t0;
+    return;
+  }
+  // canvas 2D: each pose on its own layer, the layers summed ('lighter', exact for premultiplied
+  // colours) with alpha = weight
   const acc = layer("acc", W, H), ac = acc.getContext("2d");
   ac.setTransform(1, 0, 0, 1, 0, 0); ac.clearRect(0, 0, W, H);
   let drawn = 0;
-  for (const [tex, w] of passes) {
-    if (w / total < 1e-3) continue;
-    const img = image(tex.image);
-    if (!img) continue;
-    const asset = (S.rig.images || []).find((a) => a.id === tex.image);
+  for (const { tex, img, asset, w } of passes) {
+    if (w < 1e-3) continue;
     const sx = img.naturalWidth / asset.width, sy = img.naturalHeight / asset.height;
     const uv = sx === 1 && sy === 1 ? tex.uv : tex.uv.map(([u, v]) => [u * sx, v * sy]);
     const L = layer("pose", W, H), lc = L.getContext("2d");
     lc.setTransform(1, 0, 0, 1, 0, 0); lc.clearRect(0, 0, W, H);
     lc.setTransform(m);
     drawTexturedMesh(lc, img, part.triangles, uv, pf.vertices, 0.75 / Math.hypot(m.a, m.b));
-    ac.globalCompositeOperation = "lighter"; ac.globalAlpha = w / total;
+    ac.globalCompositeOperation = "lighter"; ac.globalAlpha = w;
     ac.drawImage(L, 0, 0);
     ac.globalCompositeOperation = "source-over"; ac.globalAlpha = 1;
     drawn++;
   }
-  if (!drawn) return;
-  ctx.save();
-  outline(ctx, part, pf.vertices);
-  ctx.clip("evenodd");
-  ctx.setTransform(1, 0, 0, 1, 0, 0);
-  ctx.drawImage(acc, 0, 0);
-  ctx.restore();
+  if (drawn) compositeClipped(ctx, part, pf, acc, null);
 }
 
 function drawParts(ctx, framesByPart, withTextures) {
@@ -698,6 +727,9 @@ async function start() {
     pv.width = Math.round(cw * k); pv.height = Math.round(ch * k);
     pv.style.width = `${Math.round(cw * fit)}px`; pv.style.height = `${Math.round(ch * fit)}px`;
     S.selected = S.rig.paths.length ? 0 : -1;
+    S.gl = StudioGL.create();   // null without WebGL or with ?webgl=0: textured parts in canvas 2D
+    window.studio.renderer = S.gl ? (S.gl.webgl2 ? "webgl2" : "webgl") : "canvas2d";
+    pv.title = `textured parts drawn with ${window.studio.renderer}`;
     buildThumbs();
     wire();
     await loadField();
