@@ -222,8 +222,6 @@ def shown_at(browser, rig_file, point, query=""):
         page.evaluate("() => window.studio.drawPreview()")
         at = tuple(page.evaluate("() => window.studio.state.frame.point"))
         renderer = page.evaluate("() => window.studio.renderer")
-        if renderer != "canvas2d":  # the textures' filtering this frame (trilinear when minified)
-            renderer += page.evaluate("() => window.studio.state.gl.trilinear ? '+mipmaps' : ''")
         shown = preview_pixels(page)
     finally:
         ctx.close()
@@ -241,45 +239,44 @@ def compare(shown, expected):
     return iou(cover, truth), np.abs(shown[both][:, :3].astype(int) - expected[both].astype(int)).mean()
 
 
-# WebGL through SwiftShader (the flags in conftest.py), and the canvas-2D fallback (?webgl=0)
-RENDERERS = [("", "webgl2"), ("?webgl=0", "canvas2d")]
+# WebGL 2 through SwiftShader (the flags in conftest.py), WebGL 1 (?webgl=1) and the canvas-2D
+# fallback (?webgl=0)
+RENDERERS = [("", "webgl2"), ("?webgl=1", "webgl"), ("?webgl=0", "canvas2d")]
+RENDERER_IDS = ["webgl2", "webgl1", "canvas2d"]
 
 
-@pytest.mark.parametrize("query,renderer", RENDERERS, ids=["webgl", "canvas2d"])
-@pytest.mark.parametrize("point,resolution,filtering", [
-    ((0.0, 0.0), 1, ""),  # the rest pose at 1:1: no texel is minified, bilinear
-    ((-1.0, 0.0), 1, None), ((-0.5, 0.0), 1, None), ((0.3, 0.4), 1, None),  # curls compress the inner side
-    ((-0.5, 0.0), 3, "+mipmaps"),  # images 3x their declared size: minified, trilinear
-])
-def test_textured_preview_matches_nwaymorph_pose(browser, tmp_path, point, resolution, filtering, query, renderer):
+@pytest.mark.parametrize("query,renderer", RENDERERS, ids=RENDERER_IDS)
+@pytest.mark.parametrize("point,resolution", [((0.0, 0.0), 1), ((-1.0, 0.0), 1), ((-0.5, 0.0), 1), ((0.3, 0.4), 1),
+                                              ((-0.5, 0.0), 3)])  # 3: images stored at 3x their declared size
+def test_textured_preview_matches_nwaymorph_pose(browser, tmp_path, point, resolution, query, renderer):
     from .rigs import textured_strip
 
     rig_file = textured_strip(tmp_path, resolution)
     used, at, shown = shown_at(browser, rig_file, point, query)
-    assert used.removesuffix("+mipmaps") == renderer
-    if filtering is not None and renderer != "canvas2d":
-        assert used == renderer + filtering
+    assert used == renderer
     overlap, diff = compare(shown, pose_png(rig_file, at, tmp_path / "pose.png"))
     print(f"{renderer} {point} x{resolution}: IoU {overlap:.4f}, mean difference {diff:.2f}")
-    assert overlap > 0.99  # measured 0.998-0.999 (both renderers)
-    assert diff < 4  # measured 0.4-0.5 (WebGL), 0.6-1.3 (canvas 2D)
+    assert overlap > 0.99  # measured 0.998-1.0 (every renderer)
+    assert diff < 4  # measured 0.26-1.6 (canvas 2D)
+    if renderer != "canvas2d":
+        assert diff < 1  # measured 0.03 at the rest pose, 0.39-0.41 elsewhere (WebGL 1 and 2)
     # the comparison can fail: another point of the pose space does not match
     wrong_overlap, wrong_diff = compare(shown, pose_png(rig_file, (1.0, 0.0), tmp_path / "other.png"))
     assert wrong_overlap < 0.9 or wrong_diff > 10
 
 
-@pytest.mark.parametrize("query,renderer", RENDERERS, ids=["webgl", "canvas2d"])
+@pytest.mark.parametrize("query,renderer", RENDERERS, ids=RENDERER_IDS)
 def test_mixed_rig_keeps_the_draw_order(browser, tmp_path, query, renderer):
     from .rigs import mixed_strip
 
     rig_file = mixed_strip(tmp_path)
     used, at, shown = shown_at(browser, rig_file, (-0.5, 0.2), query)
-    assert used.removesuffix("+mipmaps") == renderer
+    assert used == renderer
     expected = pose_png(rig_file, at, tmp_path / "pose.png")
     overlap, diff = compare(shown, expected)
     print(f"mixed {renderer}: IoU {overlap:.4f}, mean difference {diff:.2f}")
     assert overlap > 0.99  # measured 0.9985
-    assert diff < 4  # measured 1.2 (WebGL), 1.4 (canvas 2D)
+    assert diff < 4  # measured 1.2 (WebGL), 1.4 (canvas 2D): the vector parts' edges and stroke
     # the order matters: with the parts' order reversed the picture differs where they overlap
     reversed_file = mixed_strip(tmp_path / "rev", reverse=True)
     _, rdiff = compare(shown, pose_png(reversed_file, at, tmp_path / "rev.png"))

@@ -10,11 +10,11 @@
 // Per part, made once: the index buffer (triangles + skirt), one uv buffer per pose (rest uv
 // normalised by the image's declared size; only the skirt's tail is rewritten per frame).
 // Per frame: the positions (Float32, bufferSubData) and the skirt's uv tails. Per image, once:
-// the texture (premultiplied on upload, mipmapped where the context can).
+// the texture (premultiplied on upload, sampled bilinear like the renderer).
 "use strict";
 
 const StudioGL = (() => {
-  const SKIRT_PX = 1.5, MINIFY = 1.1;
+  const SKIRT_PX = 1.5;
 
   function shaderSources(k) {
     const idx = [...Array(k).keys()];
@@ -72,7 +72,7 @@ void main() {
       const units = gl.getParameter(gl.MAX_TEXTURE_IMAGE_UNITS), attribs = gl.getParameter(gl.MAX_VERTEX_ATTRIBS);
       const varyings = gl.getParameter(gl.MAX_VARYING_VECTORS);
       this.slots = Math.max(1, Math.min(8, units, attribs - 1, varyings));
-      this.lost = false; this.profile = false; this.timing = null; this.trilinear = false;
+      this.lost = false; this.profile = false; this.timing = null;
       canvas.addEventListener("webglcontextlost", (e) => { e.preventDefault(); this.lost = true; });
       gl.disable(gl.DEPTH_TEST);
       gl.enable(gl.BLEND); gl.blendFunc(gl.ONE, gl.ONE);   // passes add, like the renderer's kPlus
@@ -108,42 +108,13 @@ void main() {
       t.img = img;
       gl.bindTexture(gl.TEXTURE_2D, t.tex);
       gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA, gl.RGBA, gl.UNSIGNED_BYTE, img);
-      const w = img.naturalWidth || img.width, h = img.naturalHeight || img.height;
-      const pot = (n) => (n & (n - 1)) === 0;
-      const mip = this.webgl2 || (pot(w) && pot(h));
-      if (mip) gl.generateMipmap(gl.TEXTURE_2D);
-      t.mip = mip; t.minify = null; t.w = w; t.h = h;
+      // bilinear at every scale, no mipmaps: what the renderer's drawVertices samples (skia
+      // ignores the mipmaps of an image shader under vertex texture coordinates; checked)
+      gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.LINEAR);
       gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl.LINEAR);
       gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, gl.CLAMP_TO_EDGE);
       gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, gl.CLAMP_TO_EDGE);
       return t;
-    }
-
-    // Trilinear (mipmapped) filtering only when this frame minifies the texture somewhere: if
-    // no triangle covers more than MINIFY texels per pixel (area ratio; a rigid morph's maps are
-    // nearly isotropic) the level of detail is <= log2(MINIFY) / 2 = 0.07, where trilinear
-    // filtering reads (almost) only the base level like bilinear, which SwiftShader does ~20 %
-    // faster. (Exactly 1 would flip on rounding: a pose at 1:1 has ratios 1 +- 1e-4.)
-    minified(t, mesh, b, det) {
-      let minified = false;
-      if (t.mip) {
-        const uv = b.data, xy = mesh.xy, tri = mesh.tri, k = (t.w * t.h) / Math.abs(det);
-        for (let i = 0; i < tri.length && !minified; i += 3) {
-          const a = 2 * tri[i], p = 2 * tri[i + 1], q = 2 * tri[i + 2];
-          const duv = (uv[p] - uv[a]) * (uv[q + 1] - uv[a + 1]) - (uv[q] - uv[a]) * (uv[p + 1] - uv[a + 1]);
-          const dxy = (xy[p] - xy[a]) * (xy[q + 1] - xy[a + 1]) - (xy[q] - xy[a]) * (xy[p + 1] - xy[a + 1]);
-          minified = !(Math.abs(duv) * k <= MINIFY * Math.abs(dxy));
-        }
-      }
-      return minified;
-    }
-
-    setMinify(t, minified) {
-      if (t.minify === minified) return;
-      const gl = this.gl;
-      gl.bindTexture(gl.TEXTURE_2D, t.tex);
-      gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, minified ? gl.LINEAR_MIPMAP_LINEAR : gl.LINEAR);
-      t.minify = minified;
     }
 
     mesh(part, V) {
@@ -164,7 +135,7 @@ void main() {
       gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, index); gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, idx, gl.STATIC_DRAW);
       const position = gl.createBuffer();
       gl.bindBuffer(gl.ARRAY_BUFFER, position); gl.bufferData(gl.ARRAY_BUFFER, total * 8, gl.DYNAMIC_DRAW);
-      m = { nv, E, edges, total, count: idx.length, tri: idx.subarray(0, 3 * tris.length), type: Index === Uint32Array ? gl.UNSIGNED_INT : gl.UNSIGNED_SHORT,
+      m = { nv, E, edges, total, count: idx.length, type: Index === Uint32Array ? gl.UNSIGNED_INT : gl.UNSIGNED_SHORT,
             index, position, xy: new Float32Array(2 * total), lam: new Float64Array(4 * E), uvs: new Map() };
       this.meshes.set(part, m);
       return m;
@@ -247,13 +218,7 @@ void main() {
       gl.bindBuffer(gl.ARRAY_BUFFER, mesh.position); gl.bufferSubData(gl.ARRAY_BUFFER, 0, xy);
       gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, mesh.index);
       const used = passes.map((p) => ({ p, b: this.uvBuffer(mesh, p.pose, p.tex, p.asset), t: this.texture(p.tex.image, p.img) }));
-      const minify = new Map();   // one image may serve several poses: trilinear if any needs it
-      for (const u of used) {
-        this.skirtUv(mesh, u.b);
-        minify.set(u.t, minify.get(u.t) || this.minified(u.t, mesh, u.b, m.a * m.d - m.b * m.c));
-      }
-      minify.forEach((on, t) => this.setMinify(t, on));
-      this.trilinear = [...minify.values()].some(Boolean);   // for tests: the filtering of this draw
+      for (const u of used) this.skirtUv(mesh, u.b);
       const t1 = this.profile ? performance.now() : 0;
       for (let s = 0; s < used.length; s += this.slots) {   // more poses than texture slots: add passes
         const group = used.slice(s, s + this.slots), prog = this.program(group.length);
@@ -281,13 +246,15 @@ void main() {
     }
   }
 
-  // A renderer on a new offscreen canvas, or null without WebGL (or when asked not to use it).
+  // A renderer on a new offscreen canvas, or null without WebGL. The page's URL can ask for
+  // canvas 2D (?webgl=0) or WebGL 1 (?webgl=1), to compare or to test the fallbacks.
   function create() {
-    if (/[?&]webgl=0(&|$)/.test(location.search)) return null;
+    const ask = (location.search.match(/[?&]webgl=([01])(&|$)/) || [])[1];
+    if (ask === "0") return null;
     const canvas = document.createElement("canvas");
     const opts = { alpha: true, premultipliedAlpha: true, antialias: false, depth: false, stencil: false,
                    preserveDrawingBuffer: false };
-    let gl = canvas.getContext("webgl2", opts), webgl2 = !!gl;
+    let gl = ask === "1" ? null : canvas.getContext("webgl2", opts), webgl2 = !!gl;
     if (!gl) gl = canvas.getContext("webgl", opts);
     if (!gl) return null;
     try { return new Renderer(canvas, gl, webgl2); } catch (e) { console.warn("WebGL unusable:", e); return null; }

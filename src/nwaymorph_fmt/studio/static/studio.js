@@ -202,7 +202,10 @@ function drawTexturedMesh(ctx, img, tris, uv, verts, grow) {
 function textured(part) { return Object.values(part.shapes).some((sh) => sh && sh.texture); }
 
 // The poses that take part in a textured part's blend: [{pose, tex, asset, img, w}], weights
-// clipped at 0 and renormalised; poses whose image is not loaded yet are left out.
+// clipped at 0 and renormalised; poses whose image is not loaded yet are left out, and so are
+// weights below 1/512, which cannot move an 8-bit channel by half a level (a texture less to
+// sample per pixel near the poses).
+const MIN_TEXTURE_WEIGHT = 1 / 512;
 function texturePasses(part, pf) {
   const passes = [];
   let total = 0;
@@ -215,7 +218,7 @@ function texturePasses(part, pf) {
   const out = [];
   for (const p of passes) {
     p.w /= total;
-    if (!(p.w > 0)) continue;
+    if (!(p.w >= MIN_TEXTURE_WEIGHT)) continue;
     p.img = image(p.tex.image);
     p.asset = (S.rig.images || []).find((a) => a.id === p.tex.image);
     if (p.img && p.asset) out.push(p);
@@ -253,7 +256,6 @@ function drawTextures(ctx, part, pf) {
   ac.setTransform(1, 0, 0, 1, 0, 0); ac.clearRect(0, 0, W, H);
   let drawn = 0;
   for (const { tex, img, asset, w } of passes) {
-    if (w < 1e-3) continue;
     const sx = img.naturalWidth / asset.width, sy = img.naturalHeight / asset.height;
     const uv = sx === 1 && sy === 1 ? tex.uv : tex.uv.map(([u, v]) => [u * sx, v * sy]);
     const L = layer("pose", W, H), lc = L.getContext("2d");
