@@ -204,9 +204,10 @@ def test_a_page_of_another_origin_cannot_write(browser, server, session, rig_fil
     assert not any('"PUT /api/rig' in ln and '" 200 ' in ln for ln in lines)
 
 
-def shown_at(browser, rig_file, point, query=""):
-    """Open the studio on ``rig_file`` (page URL + ``query``), move to ``point``: the renderer the
-    page chose, the frame's exact point and the preview's pixels."""
+def shown_at(browser, rig_file, point, query="", before_draw="() => null"):
+    """Open the studio on ``rig_file`` (page URL + ``query``), move to ``point``, run the script
+    ``before_draw`` and redraw: the renderer the page chose, the frame's exact point and the
+    preview's pixels."""
     from nwaymorph_fmt.studio import StudioServer, StudioSession
 
     srv = StudioServer(StudioSession(rig_file)).start()
@@ -219,6 +220,7 @@ def shown_at(browser, rig_file, point, query=""):
         page.evaluate("() => window.studio.ready")
         move_to(page, *point)
         page.wait_for_function("() => Object.values(window.studio.state.images).every((im) => im.ready)")
+        page.evaluate(before_draw)
         page.evaluate("() => window.studio.drawPreview()")
         at = tuple(page.evaluate("() => window.studio.state.frame.point"))
         renderer = page.evaluate("() => window.studio.renderer")
@@ -263,6 +265,18 @@ def test_textured_preview_matches_nwaymorph_pose(browser, tmp_path, point, resol
     # the comparison can fail: another point of the pose space does not match
     wrong_overlap, wrong_diff = compare(shown, pose_png(rig_file, (1.0, 0.0), tmp_path / "other.png"))
     assert wrong_overlap < 0.9 or wrong_diff > 10
+
+
+def test_a_lost_webgl_context_falls_back_to_canvas_2d(browser, tmp_path):
+    from .rigs import textured_strip
+
+    rig_file = textured_strip(tmp_path)
+    lose = """() => { if (window.studio.renderer !== "webgl2") throw new Error(window.studio.renderer);
+                      window.studio.state.gl.gl.getExtension("WEBGL_lose_context").loseContext(); }"""
+    used, at, shown = shown_at(browser, rig_file, (-0.5, 0.0), before_draw=lose)
+    assert used == "canvas2d"  # it was webgl2 until the context was lost
+    overlap, diff = compare(shown, pose_png(rig_file, at, tmp_path / "pose.png"))
+    assert overlap > 0.99 and diff < 4  # measured 0.9992, 1.28 (canvas 2D's figures at this point)
 
 
 @pytest.mark.parametrize("query,renderer", RENDERERS, ids=RENDERER_IDS)

@@ -730,8 +730,7 @@ async function start() {
     pv.style.width = `${Math.round(cw * fit)}px`; pv.style.height = `${Math.round(ch * fit)}px`;
     S.selected = S.rig.paths.length ? 0 : -1;
     S.gl = StudioGL.create();   // null without WebGL or with ?webgl=0: textured parts in canvas 2D
-    window.studio.renderer = S.gl ? (S.gl.webgl2 ? "webgl2" : "webgl") : "canvas2d";
-    pv.title = `textured parts drawn with ${window.studio.renderer}`;
+    pv.title = `textured parts drawn with ${renderer()}`;
     buildThumbs();
     wire();
     await loadField();
@@ -745,8 +744,12 @@ async function start() {
   }
 }
 
+// what draws textured parts now: "webgl2", "webgl" or "canvas2d" (no WebGL, ?webgl=0, context lost)
+function renderer() { return S.gl && !S.gl.lost ? (S.gl.webgl2 ? "webgl2" : "webgl") : "canvas2d"; }
+
 // for tests, benchmarks and other scripts
-window.studio = { state: S, toScreen, toSpace, previewScale, drawPreview, requestFrame, ready: null };
+window.studio = { state: S, toScreen, toSpace, previewScale, drawPreview, requestFrame, ready: null,
+                  get renderer() { return renderer(); } };
 window.studio.ready = new Promise((resolve, reject) => {
   document.addEventListener("DOMContentLoaded", () => start().then(resolve, reject));
 });
