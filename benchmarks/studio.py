@@ -97,7 +97,7 @@ _DRAW = """() => { const out = [];
 # drawing the GL canvas into the 2D preview inside the outline clip (the readback)
 _PROFILE = """() => { const gl = window.studio.state.gl, out = {prepare: [], gl: [], composite: []};
     gl.profile = true;
-    for (let i = 0; i < 100; i++) { window.studio.drawPreview(); for (const k in out) out[k].push(gl.timing[k]); }
+    for (let i = 0; i < 100; i++) { window.studio.drawPreview(); if (gl.timing) for (const k in out) out[k].push(gl.timing[k]); }
     gl.profile = false;
     return out; }"""
 

@@ -267,6 +267,18 @@ def test_textured_preview_matches_nwaymorph_pose(browser, tmp_path, point, resol
     assert wrong_overlap < 0.9 or wrong_diff > 10
 
 
+def test_more_poses_than_texture_slots_add_up_in_passes(browser, tmp_path):
+    from .rigs import textured_strip
+
+    rig_file = textured_strip(tmp_path)
+    one_slot = "() => { window.studio.state.gl.slots = 1; }"  # as if the GPU had one texture unit
+    used, at, shown = shown_at(browser, rig_file, (0.3, 0.4), before_draw=one_slot)
+    assert used == "webgl2"
+    overlap, diff = compare(shown, pose_png(rig_file, at, tmp_path / "pose.png"))
+    print(f"one slot: IoU {overlap:.4f}, mean difference {diff:.2f}")
+    assert overlap > 0.99 and diff < 1  # measured 0.9990, 0.54: two 8-bit passes (up weighs < 0) instead of one sum
+
+
 def test_a_lost_webgl_context_falls_back_to_canvas_2d(browser, tmp_path):
     from .rigs import textured_strip
 
