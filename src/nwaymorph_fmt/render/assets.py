@@ -13,6 +13,7 @@ import io
 import numpy as np
 
 from ..errors import LimitError, RigFormatError
+from ..formats.bitmap_import import _DECODER_ERRORS
 from ..io.assets import image_bytes
 
 __all__ = ["MAX_IMAGE_PIXELS", "decode_image"]
@@ -53,10 +54,14 @@ def decode_image(image, base_dir=None, *, pointer=None, max_pixels=MAX_IMAGE_PIX
     try:
         with PILImage.open(io.BytesIO(data)) as im:
             if im.width * im.height > max_pixels:
-                raise LimitError(f"image is {im.width}x{im.height}, more than {max_pixels} pixels", pointer=pointer)
+                raise LimitError(f"image is {im.width}x{im.height}, more than {max_pixels} pixels", pointer=pointer,
+                                 code="IMAGE_TOO_LARGE")
             rgba = np.asarray(im.convert("RGBA"), dtype=np.uint8)
     except LimitError:
         raise
-    except (OSError, ValueError, PILImage.DecompressionBombError) as exc:
+    except PILImage.DecompressionBombError as exc:  # Pillow's own cap, checked when the header is read
+        raise LimitError(f"image {image.id!r} refused as a decompression bomb: {exc}", pointer=pointer,
+                         code="IMAGE_TOO_LARGE") from None
+    except _DECODER_ERRORS as exc:
         raise RigFormatError(f"cannot decode image {image.id!r}: {exc}", pointer=pointer) from None
     return rgba
