@@ -10,7 +10,11 @@ __all__ = ["CHROMIUM", "CHROMIUM_ARGS", "chromium"]
 
 CHROMIUM = "/usr/bin/chromium"
 CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-                 "--disable-component-update", "--disable-sync", "--no-first-run"]
+                 "--disable-component-update", "--disable-sync", "--no-first-run",
+                 # WebGL without a GPU (the studio's textured preview): ANGLE on SwiftShader, allowed
+                 # explicitly rather than by today's defaults (Playwright also adds the second flag).
+                 # --disable-gpu leaves WebGL on (checked); --use-gl=swiftshader would turn it off.
+                 "--use-angle=swiftshader", "--enable-unsafe-swiftshader"]
 
 
 @contextmanager

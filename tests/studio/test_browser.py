@@ -204,32 +204,109 @@ def test_a_page_of_another_origin_cannot_write(browser, server, session, rig_fil
     assert not any('"PUT /api/rig' in ln and '" 200 ' in ln for ln in lines)
 
 
-@pytest.mark.parametrize("point", [(-1.0, 0.0), (-0.5, 0.0), (0.3, 0.4)])
-def test_textured_preview_matches_nwaymorph_pose(browser, tmp_path, point):
+def shown_at(browser, rig_file, point, query="", before_draw="() => null"):
+    """Open the studio on ``rig_file`` (page URL + ``query``), move to ``point``, run the script
+    ``before_draw`` and redraw: the renderer the page chose, the frame's exact point and the
+    preview's pixels."""
     from nwaymorph_fmt.studio import StudioServer, StudioSession
 
-    from .rigs import textured_strip
-
-    rig_file = textured_strip(tmp_path)
     srv = StudioServer(StudioSession(rig_file)).start()
     ctx = browser.new_context(viewport={"width": 1280, "height": 900})
+    errors = []
     try:
         page = ctx.new_page()
-        page.goto(srv.url)
+        page.on("pageerror", lambda exc: errors.append(str(exc)))
+        page.goto(srv.url + query)
         page.evaluate("() => window.studio.ready")
         move_to(page, *point)
         page.wait_for_function("() => Object.values(window.studio.state.images).every((im) => im.ready)")
+        page.evaluate(before_draw)
         page.evaluate("() => window.studio.drawPreview()")
         at = tuple(page.evaluate("() => window.studio.state.frame.point"))
+        renderer = page.evaluate("() => window.studio.renderer")
         shown = preview_pixels(page)
     finally:
         ctx.close()
         srv.stop()
-    expected = pose_png(rig_file, at, tmp_path / "pose.png")
+    assert not errors, errors
+    return renderer, at, shown
+
+
+def compare(shown, expected):
+    """Coverage IoU and mean colour difference (out of 255) where both cover."""
     cover, truth = coverage(shown), coverage(expected)
-    assert iou(cover, truth) > 0.99  # measured 0.998-0.999
     both = cover & truth
-    assert np.abs(shown[both][:, :3].astype(int) - expected[both].astype(int)).mean() < 4  # measured 0.7-1.3
+    if not both.any():
+        return iou(cover, truth), float("inf")
+    return iou(cover, truth), np.abs(shown[both][:, :3].astype(int) - expected[both].astype(int)).mean()
+
+
+# WebGL 2 through SwiftShader (the flags in conftest.py), WebGL 1 (?webgl=1) and the canvas-2D
+# fallback (?webgl=0)
+RENDERERS = [("", "webgl2"), ("?webgl=1", "webgl"), ("?webgl=0", "canvas2d")]
+RENDERER_IDS = ["webgl2", "webgl1", "canvas2d"]
+
+
+@pytest.mark.parametrize("query,renderer", RENDERERS, ids=RENDERER_IDS)
+@pytest.mark.parametrize("point,resolution", [((0.0, 0.0), 1), ((-1.0, 0.0), 1), ((-0.5, 0.0), 1), ((0.3, 0.4), 1),
+                                              ((-0.5, 0.0), 3)])  # 3: images stored at 3x their declared size
+def test_textured_preview_matches_nwaymorph_pose(browser, tmp_path, point, resolution, query, renderer):
+    from .rigs import textured_strip
+
+    rig_file = textured_strip(tmp_path, resolution)
+    used, at, shown = shown_at(browser, rig_file, point, query)
+    assert used == renderer
+    overlap, diff = compare(shown, pose_png(rig_file, at, tmp_path / "pose.png"))
+    print(f"{renderer} {point} x{resolution}: IoU {overlap:.4f}, mean difference {diff:.2f}")
+    assert overlap > 0.99  # measured 0.998-1.0 (every renderer)
+    assert diff < 4  # measured 0.26-1.6 (canvas 2D)
+    if renderer != "canvas2d":
+        assert diff < 1  # measured 0.03 at the rest pose, 0.39-0.41 elsewhere (WebGL 1 and 2)
+    # the comparison can fail: another point of the pose space does not match
+    wrong_overlap, wrong_diff = compare(shown, pose_png(rig_file, (1.0, 0.0), tmp_path / "other.png"))
+    assert wrong_overlap < 0.9 or wrong_diff > 10
+
+
+def test_more_poses_than_texture_slots_add_up_in_passes(browser, tmp_path):
+    from .rigs import textured_strip
+
+    rig_file = textured_strip(tmp_path)
+    one_slot = "() => { window.studio.state.gl.slots = 1; }"  # as if the GPU had one texture unit
+    used, at, shown = shown_at(browser, rig_file, (0.3, 0.4), before_draw=one_slot)
+    assert used == "webgl2"
+    overlap, diff = compare(shown, pose_png(rig_file, at, tmp_path / "pose.png"))
+    print(f"one slot: IoU {overlap:.4f}, mean difference {diff:.2f}")
+    assert overlap > 0.99 and diff < 1  # measured 0.9990, 0.54: two 8-bit passes (up weighs < 0) instead of one sum
+
+
+def test_a_lost_webgl_context_falls_back_to_canvas_2d(browser, tmp_path):
+    from .rigs import textured_strip
+
+    rig_file = textured_strip(tmp_path)
+    lose = """() => { if (window.studio.renderer !== "webgl2") throw new Error(window.studio.renderer);
+                      window.studio.state.gl.gl.getExtension("WEBGL_lose_context").loseContext(); }"""
+    used, at, shown = shown_at(browser, rig_file, (-0.5, 0.0), before_draw=lose)
+    assert used == "canvas2d"  # it was webgl2 until the context was lost
+    overlap, diff = compare(shown, pose_png(rig_file, at, tmp_path / "pose.png"))
+    assert overlap > 0.99 and diff < 4  # measured 0.9992, 1.28 (canvas 2D's figures at this point)
+
+
+@pytest.mark.parametrize("query,renderer", RENDERERS, ids=RENDERER_IDS)
+def test_mixed_rig_keeps_the_draw_order(browser, tmp_path, query, renderer):
+    from .rigs import mixed_strip
+
+    rig_file = mixed_strip(tmp_path)
+    used, at, shown = shown_at(browser, rig_file, (-0.5, 0.2), query)
+    assert used == renderer
+    expected = pose_png(rig_file, at, tmp_path / "pose.png")
+    overlap, diff = compare(shown, expected)
+    print(f"mixed {renderer}: IoU {overlap:.4f}, mean difference {diff:.2f}")
+    assert overlap > 0.99  # measured 0.9985
+    assert diff < 4  # measured 1.2 (WebGL), 1.4 (canvas 2D): the vector parts' edges and stroke
+    # the order matters: with the parts' order reversed the picture differs where they overlap
+    reversed_file = mixed_strip(tmp_path / "rev", reverse=True)
+    _, rdiff = compare(shown, pose_png(reversed_file, at, tmp_path / "rev.png"))
+    assert rdiff > 3 * max(diff, 1)
 
 
 def test_export_a_path_from_the_page(page, rig_file):
