@@ -24,6 +24,7 @@ CODES: dict[str, tuple[str, str]] = {
     "NO_EMBEDDED_RIG": (ERROR, "The SVG has no <nwaymorph:rig> element in its metadata."),
     "MULTIPLE_EMBEDDED_RIGS": (ERROR, "The SVG has more than one embedded rig."),
     "DOCUMENT_TOO_DEEP": (ERROR, "Objects/arrays (or XML elements) are nested deeper than the limit."),
+    "XML_NODE_TOO_LARGE": (ERROR, "An XML attribute value or text node is over libxml2's 10 MB limit."),
     "DUPLICATE_KEY": (ERROR, "An object gives the same member twice; only the last would be kept."),
     "NON_FINITE_NUMBER": (ERROR, "A number is NaN or infinite (a NaN/Infinity literal, or too large for a double)."),
     # version
