@@ -184,3 +184,28 @@ def test_uv_count_mismatch_is_located():
     with pytest.raises(ExportError) as info:
         Renderer(rig)
     assert info.value.pointer == "/parts/0/shapes/bent/texture/uv"
+
+
+@pytest.mark.parametrize("out", [23, 37])
+def test_minified_textures_are_filtered_not_aliased(out):
+    """A 1-texel checkerboard drawn about 5.6x or 3.5x smaller must come out as its average grey,
+    as a box filter over each pixel's footprint gives; bilinear sampling alone aliases into
+    moiré."""
+    n = 128
+    yy, xx = np.mgrid[0:n, 0:n]
+    tex = np.zeros((n, n, 4), np.uint8)
+    tex[..., :3] = (((xx + yy) % 2) * 255)[..., None]
+    tex[..., 3] = 255
+    rig = _textured_square([tex, tex], n=n)
+    img = render_frame(rig, linear_blend_frame(rig, [1.0, 0.0]), size=(out, out)).astype(float)
+    inner = img[1:-1, 1:-1, :3]
+    assert abs(inner.mean() - 127.5) < 4
+    assert inner.std() < 6
+
+
+def test_full_size_textures_keep_every_texel():
+    rng = np.random.default_rng(4)
+    tex = rng.integers(0, 256, (64, 64, 4), dtype=np.uint8)
+    tex[..., 3] = 255
+    rig = _textured_square([tex, tex], n=64)
+    np.testing.assert_array_equal(render_frame(rig, linear_blend_frame(rig, [1.0, 0.0])), tex)

@@ -151,7 +151,7 @@ class Renderer:
         if background is not None and (len(background) != 4 or not all(0.0 <= float(c) <= 1.0 for c in background)):
             raise ExportError(f"background must be 4 numbers in [0, 1], not {background!r}")
         self.background = None if background is None else tuple(float(c) for c in background)
-        self._images: dict[str, tuple[skia.Image, float, float]] = {}
+        self._images: dict[tuple[str, int], tuple[skia.Image, float, float]] = {}
         self._base_dir = base_dir if base_dir is not None else getattr(rig, "base_dir", None)
         self._plans = [self._plan(part) for part in rig.parts_in_draw_order()]
         w, h = self.viewport.width * self.supersample, self.viewport.height * self.supersample
@@ -165,30 +165,47 @@ class Renderer:
 
     # -- preparation -------------------------------------------------------------------------
 
-    def _image(self, image_id, where):
-        if image_id not in self._images:
-            try:
-                asset_index, asset = next((i, a) for i, a in enumerate(self.rig.assets) if a.id == image_id)
-            except StopIteration:
-                raise ExportError(f"texture refers to unknown image {image_id!r}", pointer=where) from None
-            rgba = decode_image(asset, self._base_dir, pointer=f"/images/{asset_index}")
-            # premultiply so bilinear filtering does not bleed colour from transparent texels
-            a = rgba[..., 3:4].astype(np.uint16)
-            premul = np.concatenate([(rgba[..., :3] * a + 127) // 255, a], axis=-1).astype(np.uint8)
-            img = skia.Image.fromarray(np.ascontiguousarray(premul), colorType=skia.ColorType.kRGBA_8888_ColorType,
+    def _image(self, image_id, where, level=0):
+        """The image ``image_id`` (premultiplied) at mip ``level`` (each level halves both sides),
+        and the factors that map declared-size uv to its pixels."""
+        key = (image_id, level)
+        if key in self._images:
+            return self._images[key]
+        if level > 0:
+            base, sx, sy = self._image(image_id, where, level - 1)
+            # box filter: average 2x2 blocks of the premultiplied level above (odd edges repeat)
+            a = base.toarray()[..., :4].astype(np.float32)
+            h, w = a.shape[:2]
+            a = np.pad(a, ((0, h % 2), (0, w % 2), (0, 0)), mode="edge")
+            a = 0.25 * (a[0::2, 0::2] + a[1::2, 0::2] + a[0::2, 1::2] + a[1::2, 1::2])
+            img = skia.Image.fromarray(np.ascontiguousarray(np.rint(a).astype(np.uint8)),
+                                       colorType=skia.ColorType.kRGBA_8888_ColorType,
                                        alphaType=skia.AlphaType.kPremul_AlphaType)
-            img = img.withDefaultMipmaps()
-            # uv is in the declared pixel size; rescale if the file's size differs
-            sx = rgba.shape[1] / asset.width if asset.width else 1.0
-            sy = rgba.shape[0] / asset.height if asset.height else 1.0
-            self._images[image_id] = (img, sx, sy)
-        return self._images[image_id]
+            self._images[key] = (img, sx * a.shape[1] / w, sy * a.shape[0] / h)
+            return self._images[key]
+        try:
+            asset_index, asset = next((i, a) for i, a in enumerate(self.rig.assets) if a.id == image_id)
+        except StopIteration:
+            raise ExportError(f"texture refers to unknown image {image_id!r}", pointer=where) from None
+        rgba = decode_image(asset, self._base_dir, pointer=f"/images/{asset_index}")
+        # premultiply so bilinear filtering does not bleed colour from transparent texels
+        a = rgba[..., 3:4].astype(np.uint16)
+        premul = np.concatenate([(rgba[..., :3] * a + 127) // 255, a], axis=-1).astype(np.uint8)
+        img = skia.Image.fromarray(np.ascontiguousarray(premul), colorType=skia.ColorType.kRGBA_8888_ColorType,
+                                   alphaType=skia.AlphaType.kPremul_AlphaType)
+        # uv is in the declared pixel size; rescale if the file's size differs
+        sx = rgba.shape[1] / asset.width if asset.width else 1.0
+        sy = rgba.shape[0] / asset.height if asset.height else 1.0
+        self._images[key] = (img, sx, sy)
+        return self._images[key]
 
     def _plan(self, part):
         pindex = self.rig.parts.index(part)
         loops = part.boundary or (boundary_loops(part.triangles) if len(part.triangles) else [])
         textures = []
-        sampling = skia.SamplingOptions(skia.FilterMode.kLinear, skia.MipmapMode.kLinear)
+        # drawVertices samples without mipmaps, so minification is handled by choosing a
+        # box-filtered level of the image per pose texture (see _mip_level)
+        sampling = skia.SamplingOptions(skia.FilterMode.kLinear, skia.MipmapMode.kNone)
         for i, pose in enumerate(self.rig.poses):
             shape = part.shapes.get(pose.id)
             if shape is None or shape.texture is None:
@@ -197,7 +214,9 @@ class Renderer:
             if shape.texture.uv.shape != (part.vertex_count, 2):
                 raise ExportError(f"texture has {len(shape.texture.uv)} uv pairs for {part.vertex_count} vertices",
                                   pointer=f"{where}/uv")
-            img, sx, sy = self._image(shape.texture.image, where)
+            level = _mip_level(shape.vertices, part.triangles, shape.texture.uv,
+                               self.viewport.scale * self.supersample)
+            img, sx, sy = self._image(shape.texture.image, where, level)
             shader = img.makeShader(skia.TileMode.kClamp, skia.TileMode.kClamp, sampling)
             textures.append(_Texture(i, shader, shape.texture.uv * (sx, sy)))
         loops = [np.asarray(l) for l in loops]
@@ -300,6 +319,36 @@ class Renderer:
         (H, W, 4) uint8 ndarray
         """
         return to_straight_rgba8(self.render_premultiplied(frame))
+
+
+def _mip_level(vertices, triangles, uv, device_scale) -> int:
+    """How many times to halve a texture so about one texel falls on a device pixel.
+
+    Parameters
+    ----------
+    vertices : (V, 2) float ndarray
+        The pose's rest shape (canvas units), where the texture is mapped undistorted.
+    triangles : (T, 3) int ndarray
+    uv : (V, 2) float ndarray
+        Texture coordinates (texels).
+    device_scale : float
+        Device pixels per canvas unit.
+
+    Returns
+    -------
+    int
+        ``floor(log2(texels per pixel))``, at least 0: bilinear sampling stays sharp up to two
+        texels per pixel and box-filtered levels take over beyond that, as mipmapping would.
+    """
+    def area(p):
+        a, b, c = p[triangles[:, 0]], p[triangles[:, 1]], p[triangles[:, 2]]
+        return float(np.abs((b - a)[:, 0] * (c - a)[:, 1] - (b - a)[:, 1] * (c - a)[:, 0]).sum())
+
+    shape_px = area(vertices) * device_scale * device_scale
+    texels = area(uv)
+    if shape_px <= 0.0 or texels <= 0.0:
+        return 0
+    return max(0, int(np.floor(0.5 * np.log2(texels / shape_px))))
 
 
 def boundary_edges(triangles, loops) -> np.ndarray:
