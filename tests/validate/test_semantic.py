@@ -109,3 +109,16 @@ def test_limits_are_configurable(square_path):
     assert report.issues[0].code == "FILE_TOO_LARGE"
     report = nwm.validate(square_path, limits=Limits(max_vertices=3))
     assert [i.code for i in report.errors] == ["TOO_MANY_VERTICES"]
+
+
+def test_too_many_objects_is_refused_quickly():
+    from nwaymorph_fmt.io import Limits
+
+    doc = rig_to_dict(square())
+    doc["poses"] = [{"id": f"p{i}", "position": [i, 0]} for i in range(20_001)]
+    report = nwm.validate(doc)
+    # the only issue: refused before the schema walks 20k objects (which would find MISSING_SHAPE...)
+    assert [(i.code, i.pointer) for i in report.issues] == [("TOO_MANY_OBJECTS", "/poses")]
+    ok = nwm.validate(rig_to_dict(square()), limits=Limits(max_objects=2))
+    assert ok.ok
+    assert not nwm.validate(rig_to_dict(square()), limits=Limits(max_objects=1)).ok

@@ -23,6 +23,8 @@ def add_args(parser):
     limits.add_argument("--max-bytes", type=int, metavar="N", help="largest file in bytes (default: 256 MiB)")
     limits.add_argument("--max-depth", type=int, metavar="N", help="deepest JSON nesting (default: 64)")
     limits.add_argument("--max-vertices", type=int, metavar="N", help="most vertices in one part (default: 2000000)")
+    limits.add_argument("--max-objects", type=int, metavar="N",
+                        help="most poses, parts, paths, images or shapes (default: 10000)")
 
 
 def limits_from_args(args):
@@ -31,7 +33,7 @@ def limits_from_args(args):
 
     from ..io.limits import DEFAULT_LIMITS
 
-    given = {k: getattr(args, k, None) for k in ("max_bytes", "max_depth", "max_vertices")}
+    given = {k: getattr(args, k, None) for k in ("max_bytes", "max_depth", "max_vertices", "max_objects")}
     for name, value in given.items():
         if value is not None and value <= 0:
             raise ValueError(f"--{name.replace('_', '-')} must be > 0, not {value}")

@@ -21,12 +21,17 @@ class Limits:
         Most vertices in one part (``TOO_MANY_VERTICES``).
     max_image_pixels : int
         Largest decoded image, width x height (``IMAGE_TOO_LARGE``).
+    max_objects : int
+        Most entries in any one of the rig's lists of poses, parts, paths and images, and in
+        a part's shapes (``TOO_MANY_OBJECTS``). Schema checks cost about a millisecond per
+        object, so this bounds the time a file of many tiny objects can take.
     """
 
     max_bytes: int = 256 * 1024 * 1024
     max_depth: int = 64
     max_vertices: int = 2_000_000
     max_image_pixels: int = 64 * 1024 * 1024
+    max_objects: int = 10_000
 
 
 DEFAULT_LIMITS = Limits()

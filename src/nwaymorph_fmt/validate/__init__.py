@@ -47,6 +47,21 @@ def validate(target, *, limits: Limits = DEFAULT_LIMITS) -> Report:
     return validate_document(raw, limits=limits)[0]
 
 
+def _within_object_limit(doc, report, limit) -> bool:
+    """Refuse documents with more poses, parts, paths, images or shapes than ``limit``."""
+    lists = [(key, doc.get(key)) for key in ("poses", "parts", "paths", "images")]
+    parts = doc.get("parts")
+    if isinstance(parts, list):
+        lists += [(f"parts/{i}/shapes", p.get("shapes")) for i, p in enumerate(parts[: limit + 1])
+                  if isinstance(p, dict)]
+    for where, value in lists:
+        if isinstance(value, (list, dict)) and len(value) > limit:
+            report.add("TOO_MANY_OBJECTS", "/" + where,
+                       f"{len(value)} entries, over the limit of {limit}; nothing else is checked")
+            return False
+    return True
+
+
 def validate_document(raw: RawDocument, *, limits: Limits = DEFAULT_LIMITS) -> tuple[Report, Rig | None]:
     """Validate a parsed document; also return the rig built from it when that was possible."""
     report = Report(raw.source)
@@ -55,6 +70,8 @@ def validate_document(raw: RawDocument, *, limits: Limits = DEFAULT_LIMITS) -> t
         report.add("DUPLICATE_KEY", pointer, f"member {key!r} is given more than once")
     if not isinstance(doc, dict):
         report.add("TYPE_MISMATCH", "", f"a rig is a JSON object, not {type(doc).__name__}")
+        return report, None
+    if not _within_object_limit(doc, report, limits.max_objects):
         return report, None
     finite = check_finite(doc, report)
     if not check_version(doc, report):

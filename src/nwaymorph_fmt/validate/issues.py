@@ -47,6 +47,7 @@ CODES: dict[str, tuple[str, str]] = {
     "MISSING_SHAPE": (ERROR, "A part has no shape for one of the rig's poses."),
     "VERTEX_COUNT_MISMATCH": (ERROR, "A part's shapes (or texture coordinates) have different vertex counts."),
     "TOO_MANY_VERTICES": (ERROR, "A part has more vertices than the limit."),
+    "TOO_MANY_OBJECTS": (ERROR, "More poses, parts, paths, images or shapes than the limit (default 10,000); nothing else is checked."),
     # mesh
     "TRIANGLE_INDEX_OUT_OF_RANGE": (ERROR, "A triangle refers to a vertex that does not exist."),
     "TRIANGLE_DEGENERATE": (ERROR, "A triangle repeats a vertex index."),
