@@ -78,3 +78,20 @@ def test_point_lists_may_hold_negative_coordinates():
 
     assert _attach_negative_values(["path", "r", "--through", "0,0", "-1,0", "1,-2", "--loop"]) == [
         "path", "r", "--through=0,0", "--through=-1,0", "--through=1,-2", "--loop"]
+
+
+def test_omitted_issues_are_counted_in_text_and_json(tmp_path, square_path, capsys):
+    doc = json.loads(square_path.read_text())
+    doc["poses"] += [{"id": "rest", "position": [k + 2.0, 0.0]} for k in range(250)]  # 250 duplicate ids
+    f = tmp_path / "dups.json"
+    f.write_text(json.dumps(doc))
+    assert main(["validate", str(f)]) == 1
+    out = capsys.readouterr().out
+    assert out.count(" error DUPLICATE_ID ") == 200
+    assert f"{f}:: info ISSUES_OMITTED 50 more DUPLICATE_ID issues not listed" in out
+    assert main(["validate", "--format", "json", str(f)]) == 1
+    captured = capsys.readouterr()
+    entry = json.loads(captured.out)["files"][0]
+    assert entry["omitted"] == {"DUPLICATE_ID": 50}
+    assert entry["errors"] == 250 + sum(i["code"] != "DUPLICATE_ID" and i["severity"] == "error" for i in entry["issues"])
+    assert "1 file checked: 1 file failed" in captured.err  # the summary goes to stderr with --format json

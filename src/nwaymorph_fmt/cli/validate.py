@@ -61,12 +61,14 @@ def run(args) -> int:
         for r in reports:
             for issue in r.issues:
                 print(f"{r.source}:{issue.pointer}: {issue.severity} {issue.code} {issue.message}")
-        errors = sum(len(r.errors) for r in reports)
-        warnings = sum(len(r.warnings) for r in reports)
-        bad = sum(1 for r in reports if not r.ok or (args.strict and r.warnings))
-        print(f"{_plural(len(reports), 'file')} checked: {_plural(bad, 'file')} failed, "
-              f"{_plural(errors, 'error')}, {_plural(warnings, 'warning')}",
-              file=sys.stderr if args.format == "json" else sys.stdout)
+            for code, n in sorted(r.omitted.items()):
+                print(f"{r.source}:: info ISSUES_OMITTED {n} more {code} issues not listed")
+    errors = sum(r.count("error") for r in reports)
+    warnings = sum(r.count("warning") for r in reports)
+    bad = sum(1 for r in reports if not r.ok or (args.strict and r.warnings))
+    print(f"{_plural(len(reports), 'file')} checked: {_plural(bad, 'file')} failed, "
+          f"{_plural(errors, 'error')}, {_plural(warnings, 'warning')}",
+          file=sys.stderr if args.format == "json" else sys.stdout)
     if any(not r.readable for r in reports):
         return EXIT_UNREADABLE
     if any(r.errors for r in reports) or (args.strict and any(r.warnings for r in reports)):

@@ -78,6 +78,7 @@ CODES: dict[str, tuple[str, str]] = {
     "TEXCOORD_OUTSIDE_IMAGE": (WARNING, "Texture coordinates fall outside the image."),
     "UNUSED_IMAGE": (INFO, "An image is not used by any texture."),
     # SVG container
+    "ISSUES_OMITTED": (INFO, "More issues of one code than a report lists (200); the text output and the JSON 'omitted' member count the rest."),
     "SVG_LAYER_MISSING": (WARNING, "A pose's source layer id is not in the SVG any more (renamed or optimised away)."),
     "DRAW_ORDER_TIE": (INFO, "Two parts have the same draw_order; list order decides."),
 }
@@ -148,7 +149,19 @@ class Report:
         """No errors (warnings and infos allowed)."""
         return not self.errors
 
+    def count(self, severity: str) -> int:
+        """Issues of ``severity``, the omitted ones included."""
+        kept = sum(1 for i in self.issues if i.severity == severity)
+        return kept + sum(n for code, n in self.omitted.items() if CODES[code][0] == severity)
+
     def as_dict(self) -> dict:
-        """The per-file entry of ``nwaymorph validate --format json``."""
-        return {"path": self.source, "valid": self.ok, "errors": len(self.errors),
-                "warnings": len(self.warnings), "issues": [i.as_dict() for i in self.issues]}
+        """The per-file entry of ``nwaymorph validate --format json``.
+
+        ``errors`` and ``warnings`` count every issue found; ``omitted`` (present only when
+        some were left out of ``issues``) gives, per code, how many.
+        """
+        d = {"path": self.source, "valid": self.ok, "errors": self.count(ERROR),
+             "warnings": self.count(WARNING), "issues": [i.as_dict() for i in self.issues]}
+        if self.omitted:
+            d["omitted"] = dict(sorted(self.omitted.items()))
+        return d
