@@ -21,6 +21,7 @@ import numpy as np
 
 from ..errors import DrawingImportError
 from ..formats.drawing import build_from_drawing, import_drawings, relative_sources
+from ..mapping.geometry import triangle_min_angles
 from ._checks import refuse_invalid
 
 __all__ = ["add_args", "run", "rig_summary"]
@@ -56,13 +57,7 @@ def add_args(parser):
 def _min_angle_degrees(vertices, triangles):
     if len(triangles) == 0:
         return float("nan")
-    p = vertices[triangles]  # (T, 3, 2)
-    e = np.roll(p, -1, axis=1) - p  # edge k from corner k to k + 1
-    length = np.linalg.norm(e, axis=2)
-    # angle at corner k between edges k and k - 1 (reversed)
-    a, b = e, -np.roll(e, 1, axis=1)
-    cos = np.einsum("tki,tki->tk", a, b) / np.maximum(length * np.roll(length, 1, axis=1), 1e-300)
-    return float(np.degrees(np.arccos(np.clip(cos, -1.0, 1.0))).min())
+    return float(np.degrees(triangle_min_angles(vertices, triangles).min()))
 
 
 def rig_summary(rig) -> dict:

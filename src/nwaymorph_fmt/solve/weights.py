@@ -410,15 +410,17 @@ class ThinPlateSplineWeights:
         if N == 1:
             self._rbf = None
             return
-        coords = p if self._line is None else ((p - self._line[0]) @ self._line[1])[:, None]
-        self._rbf = RBFInterpolator(coords, np.eye(N), kernel="thin_plate_spline", degree=1)
+        self._rbf = RBFInterpolator(self._coords(p), np.eye(N), kernel="thin_plate_spline", degree=1)
+
+    def _coords(self, points):
+        """The points themselves, or for collinear poses their coordinate along the poses' line."""
+        return points if self._line is None else ((points - self._line[0]) @ self._line[1])[:, None]
 
     def __call__(self, points) -> np.ndarray:
         """Weights (M, N) at query points (M, 2)."""
         if self._rbf is None:
             return np.ones((len(points), 1))
-        coords = points if self._line is None else ((points - self._line[0]) @ self._line[1])[:, None]
-        return self._rbf(coords)
+        return self._rbf(self._coords(points))
 
 
 class BarycentricWeights:

@@ -14,6 +14,7 @@ import numpy as np
 from ..io.assets import check_uri
 from ..io.limits import DEFAULT_LIMITS, Limits
 from ..io.pointer import join
+from ..mapping.geometry import triangle_min_angles
 from ..model import Rig
 from .issues import Report
 
@@ -289,7 +290,7 @@ def _check_orientation(part, base, shapes, report):
     for pid, s in shapes:
         v = s.vertices
         a, b, c = v[t[:, 0]], v[t[:, 1]], v[t[:, 2]]
-        ab, ac, bc = b - a, c - a, c - b
+        ab, ac = b - a, c - a
         area2 = ab[:, 0] * ac[:, 1] - ab[:, 1] * ac[:, 0]
         scale = max(float(np.ptp(v, axis=0).max()) if len(v) else 0.0, 1e-300)
         inverted = np.nonzero(area2 <= 1e-14 * scale * scale)[0]
@@ -297,15 +298,11 @@ def _check_orientation(part, base, shapes, report):
                 ((join(*base, "triangles", int(k)),
                   f"triangle {int(k)} {t[k].tolist()} has signed area {area2[k] / 2:.6g} in pose {pid!r}")
                  for k in inverted), "inverted triangles")
-        # smallest angle of each triangle, from the sine rule: sin(A) = 2*area / (|ab| |ac|)
-        la, lb, lc = np.linalg.norm(bc, axis=1), np.linalg.norm(ac, axis=1), np.linalg.norm(ab, axis=1)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            sines = np.abs(area2)[:, None] / np.stack([lb * lc, la * lc, la * lb], axis=1)
-        min_sin = np.nanmin(np.where(np.isfinite(sines), sines, 0.0), axis=1)
-        thin = np.nonzero((min_sin < math.sin(math.radians(_NEAR_DEGENERATE_DEG))) & (area2 > 1e-14 * scale * scale))[0]
+        min_deg = np.degrees(triangle_min_angles(v, t))
+        thin = np.nonzero((min_deg < _NEAR_DEGENERATE_DEG) & (area2 > 1e-14 * scale * scale))[0]
         _capped(report, "TRIANGLE_NEAR_DEGENERATE",
                 ((join(*base, "triangles", int(k)),
-                  f"triangle {int(k)} has an angle of {math.degrees(math.asin(min(1.0, min_sin[k]))):.3g} degrees in pose {pid!r}")
+                  f"triangle {int(k)} has an angle of {min_deg[k]:.3g} degrees in pose {pid!r}")
                  for k in thin), "thin triangles")
 
 
